@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(jamsweep VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra)
+option(JAMSWEEP_WERROR "Treat warnings as errors" OFF)
+if(JAMSWEEP_WERROR)
+    add_compile_options(-Werror)
+endif()
+# Results are bitwise reproducible for a given build; contraction into FMA would make them depend
+# on the instruction set, so it is off.
+add_compile_options(-ffp-contract=off)
+
+# All dependencies are Debian 12 packages (scripts/install-deps.sh); nothing is fetched.
+find_package(TBB REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(GTest REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+execute_process(COMMAND git describe --always --dirty --tags
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE JAMSWEEP_GIT_DESCRIBE
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT JAMSWEEP_GIT_DESCRIBE)
+    set(JAMSWEEP_GIT_DESCRIBE "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(cli)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,38 @@
+// jamsweep command-line front end. Library code throws jamsweep::Error; this is the one place that
+// turns errors into a one-line message and an exit code.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "cli/SimulateCommand.hpp"
+#include "engine/Error.hpp"
+
+#ifndef JAMSWEEP_VERSION
+#define JAMSWEEP_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+    CLI::App app{"jamsweep: parameter sweeps of sheared frictionless granular packings"};
+    app.set_version_flag("--version", JAMSWEEP_VERSION);
+    app.require_subcommand(1);
+    jamsweep::cli::addSimulateCommand(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
+        return 2;
+    } catch (const jamsweep::Error& e) {
+        std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
+        return e.exitCode();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "jamsweep: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

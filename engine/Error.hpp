@@ -1,0 +1,30 @@
+#pragma once
+// The one exception type of jamsweep. Every library layer throws it; only the CLI catches it and
+// turns it into a one-line message and an exit code.
+#include <stdexcept>
+#include <string>
+
+namespace jamsweep {
+
+enum class ErrorCode {
+    InvalidInput = 2,  // bad argument or campaign value: nothing was run
+    RunFailed = 3,     // a simulation blew up (NaN, escaped particle): never averaged
+    Storage = 4,       // database or file trouble
+    Internal = 1,      // a broken invariant
+};
+
+class Error : public std::runtime_error {
+public:
+    Error(ErrorCode code, const std::string& message) : std::runtime_error(message), m_code(code) {}
+    ErrorCode code() const noexcept { return m_code; }
+    int exitCode() const noexcept { return static_cast<int>(m_code); }
+
+private:
+    ErrorCode m_code;
+};
+
+[[noreturn]] inline void throwInvalid(const std::string& message) {
+    throw Error(ErrorCode::InvalidInput, message);
+}
+
+} // namespace jamsweep

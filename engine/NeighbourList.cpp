@@ -1,0 +1,117 @@
+#include "engine/NeighbourList.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace jamsweep {
+
+namespace {
+
+inline double separationSquared(const ParticleState& s, const LeesEdwardsBox& box, std::size_t i,
+                                std::size_t j) {
+    double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j], dvx = 0.0;
+    box.minimumImage(dx, dy, dz, dvx);
+    return dx * dx + dy * dy + dz * dz;
+}
+
+} // namespace
+
+void NeighbourList::buildBruteForce(const ParticleState& s, const LeesEdwardsBox& box) {
+    const std::size_t n = s.size();
+    const double range2 = m_range * m_range;
+    m_start.assign(n + 1, 0);
+    m_neighbours.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        m_start[i] = static_cast<std::uint32_t>(m_neighbours.size());
+        for (std::size_t j = i + 1; j < n; ++j)
+            if (separationSquared(s, box, i, j) < range2)
+                m_neighbours.push_back(static_cast<std::uint32_t>(j));
+    }
+    m_start[n] = static_cast<std::uint32_t>(m_neighbours.size());
+    ++m_builds;
+}
+
+void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
+    const int ncx = static_cast<int>(box.lx() / m_range);
+    const int ncy = static_cast<int>(box.ly() / m_range);
+    const int ncz = static_cast<int>(box.lz() / m_range);
+    if (ncx < 3 || ncy < 3 || ncz < 3) {
+        buildBruteForce(s, box);
+        return;
+    }
+    const std::size_t n = s.size();
+    const double wx = box.lx() / ncx, wy = box.ly() / ncy, wz = box.lz() / ncz;
+    const std::size_t ncells = static_cast<std::size_t>(ncx) * ncy * ncz;
+    auto cellIndex = [&](int ix, int iy, int iz) {
+        return static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix);
+    };
+    auto wrapIndex = [](int i, int nc) { return ((i % nc) + nc) % nc; };
+
+    // Counting sort of particles into cells; within a cell particles keep index order.
+    m_cell_of.resize(n);
+    m_cell_start.assign(ncells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int ix = std::min(static_cast<int>(s.x[i] / wx), ncx - 1);
+        const int iy = std::min(static_cast<int>(s.y[i] / wy), ncy - 1);
+        const int iz = std::min(static_cast<int>(s.z[i] / wz), ncz - 1);
+        m_cell_of[i] = cellIndex(ix, iy, iz);
+        ++m_cell_start[m_cell_of[i] + 1];
+    }
+    for (std::size_t c = 0; c < ncells; ++c) m_cell_start[c + 1] += m_cell_start[c];
+    m_cell_particles.resize(n);
+    {
+        std::vector<std::uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            m_cell_particles[fill[m_cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    }
+
+    // Stencil of each cell. Across a z face the image row is displaced by -+offset along x, so
+    // four x cells cover the reach there instead of three.
+    m_stencil_start.assign(ncells + 1, 0);
+    m_stencil.clear();
+    const double shift_cells = box.offset() / wx;
+    std::vector<std::uint32_t> cells;
+    for (int iz = 0; iz < ncz; ++iz)
+        for (int iy = 0; iy < ncy; ++iy)
+            for (int ix = 0; ix < ncx; ++ix) {
+                cells.clear();
+                for (int dz = -1; dz <= 1; ++dz) {
+                    int izn = iz + dz, image = 0;
+                    if (izn < 0) izn += ncz, image = -1;
+                    if (izn >= ncz) izn -= ncz, image = 1;
+                    int lo = ix - 1, hi = ix + 1;
+                    if (image != 0) {
+                        lo = static_cast<int>(std::floor(ix - 1 - image * shift_cells));
+                        hi = lo + 3;
+                    }
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int jx = lo; jx <= hi; ++jx)
+                            cells.push_back(
+                                cellIndex(wrapIndex(jx, ncx), wrapIndex(iy + dy, ncy), izn));
+                }
+                std::sort(cells.begin(), cells.end());
+                cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+                m_stencil.insert(m_stencil.end(), cells.begin(), cells.end());
+                m_stencil_start[cellIndex(ix, iy, iz) + 1] = static_cast<std::uint32_t>(cells.size());
+            }
+    for (std::size_t c = 0; c < ncells; ++c) m_stencil_start[c + 1] += m_stencil_start[c];
+
+    const double range2 = m_range * m_range;
+    m_start.assign(n + 1, 0);
+    m_neighbours.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        m_start[i] = static_cast<std::uint32_t>(m_neighbours.size());
+        const std::uint32_t c = m_cell_of[i];
+        for (std::uint32_t k = m_stencil_start[c]; k < m_stencil_start[c + 1]; ++k) {
+            const std::uint32_t cn = m_stencil[k];
+            for (std::uint32_t p = m_cell_start[cn]; p < m_cell_start[cn + 1]; ++p) {
+                const std::uint32_t j = m_cell_particles[p];
+                if (j > i && separationSquared(s, box, i, j) < range2) m_neighbours.push_back(j);
+            }
+        }
+    }
+    m_start[n] = static_cast<std::uint32_t>(m_neighbours.size());
+    ++m_builds;
+}
+
+} // namespace jamsweep

@@ -1,0 +1,193 @@
+#include "engine/Simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "engine/ContactForces.hpp"
+
+namespace jamsweep {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+[[noreturn]] void blewUp(const std::string& what, std::uint64_t step) {
+    throw Error(ErrorCode::RunFailed, "the run blew up at step " + std::to_string(step) + ": " + what);
+}
+
+} // namespace
+
+Simulation::Simulation(const SimulationConfig& config)
+    : m_config(config), m_law(makeContactLaw(config.law, config.eta)) {
+    validate(config);
+    const auto t0 = std::chrono::steady_clock::now();
+    const LeesEdwardsBox still = placeRandomly(m_state, config.n, config.nu, config.seed);
+    m_preparation = relaxOverlaps(m_law, m_state, still);
+    m_box = LeesEdwardsBox(still.lx(), still.ly(), still.lz(), config.shear_rate);
+    m_preparation_s = secondsSince(t0);
+    startShear();
+    // Start from the streaming profile: the relaxed packing moves affinely.
+    for (std::size_t i = 0; i < m_state.size(); ++i) m_state.vx[i] = m_box.streamingVelocity(m_state.z[i]);
+    std::visit([&](const auto& law) { computeContactForces<std::decay_t<decltype(law)>, false>(
+                                          law, m_state, m_box, m_list, nullptr); },
+               m_law);
+}
+
+Simulation::Simulation(const SimulationConfig& config, ParticleState state, LeesEdwardsBox box)
+    : m_config(config), m_law(makeContactLaw(config.law, config.eta)), m_state(std::move(state)),
+      m_box(box) {
+    startShear();
+    std::visit([&](const auto& law) { computeContactForces<std::decay_t<decltype(law)>, false>(
+                                          law, m_state, m_box, m_list, nullptr); },
+               m_law);
+}
+
+void Simulation::startShear() {
+    m_dt = effectiveTimeStep(m_config);
+    if (m_config.shear_rate > 0.0) {
+        m_equil_steps = equilibrationSteps(m_config);
+        m_total_steps = m_equil_steps + productionSteps(m_config);
+    } else { // unsheared (tests): no strain schedule, the caller decides how far to go
+        m_equil_steps = 0;
+        m_total_steps = std::numeric_limits<std::uint64_t>::max();
+    }
+    m_sample_interval = sampleInterval(m_config);
+    double max_radius = 0.0;
+    for (double r : m_state.radius) max_radius = std::max(max_radius, r);
+    m_list = NeighbourList(max_radius, m_config.skin);
+    m_list.build(m_state, m_box);
+    m_dx.assign(m_state.size(), 0.0);
+    m_dy.assign(m_state.size(), 0.0);
+    m_dz.assign(m_state.size(), 0.0);
+    m_ux.assign(m_state.size(), 0.0);
+    m_uy.assign(m_state.size(), 0.0);
+    m_uz.assign(m_state.size(), 0.0);
+    m_since_build = 0.0;
+}
+
+void Simulation::advance(std::uint64_t max_steps, const SampleSink& sink) {
+    const std::uint64_t steps = std::min(max_steps, m_total_steps - m_step);
+    if (steps == 0) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::visit([&](const auto& law) { advanceWith(law, steps, sink); }, m_law);
+    m_stepping_s += secondsSince(t0);
+}
+
+SimulationResult Simulation::run(const SampleSink& sink) {
+    while (!finished()) advance(m_total_steps, sink);
+    return result();
+}
+
+// Velocity Verlet. The dashpot needs v(t + dt), which depends on the force being computed. LAMMPS
+// uses the half-step velocity v(t + dt/2) there, which over-damps by a factor 1 + eta dt/(2 m_eff)
+// (5% at dt = 0.05), an error of first order. We use the prediction
+//   v*(t + dt) = v(t + dt/2) + (dt/2) F(t)/m = v(t + dt) + O(dt^2)
+// instead, which costs three arrays; docs/timestep.md shows the energy balance it restores.
+template <class Law>
+void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSink& sink) {
+    ParticleState& s = m_state;
+    const std::size_t n = s.size();
+    const double dt = m_dt, half_dt = 0.5 * m_dt;
+    const double shear = m_box.shearRate();
+    const double half_lz = 0.5 * m_box.lz();
+    const double max_step2 = 0.25 * m_list.skin() * m_list.skin();
+    double* __restrict x = s.x.data();
+    double* __restrict y = s.y.data();
+    double* __restrict z = s.z.data();
+    double* __restrict vx = s.vx.data();
+    double* __restrict vy = s.vy.data();
+    double* __restrict vz = s.vz.data();
+    const double* __restrict fx = s.fx.data();
+    const double* __restrict fy = s.fy.data();
+    const double* __restrict fz = s.fz.data();
+    double* __restrict px = m_dx.data();
+    double* __restrict py = m_dy.data();
+    double* __restrict pz = m_dz.data();
+    double* __restrict ux = m_ux.data();
+    double* __restrict uy = m_uy.data();
+    double* __restrict uz = m_uz.data();
+    ContactSums sums;
+
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        m_box.advance(dt);
+        double max_disp2 = 0.0, max_jump2 = 0.0;
+        bool escaped = false, jumped = false;
+        for (std::size_t i = 0; i < n; ++i) {
+            vx[i] += half_dt * fx[i], vy[i] += half_dt * fy[i], vz[i] += half_dt * fz[i];
+            const double ddx = vx[i] * dt, ddy = vy[i] * dt, ddz = vz[i] * dt;
+            // displacement relative to the flow, with the streaming velocity at mid-step
+            const double jx = ddx - shear * (z[i] + 0.5 * ddz - half_lz) * dt;
+            px[i] += jx, py[i] += ddy, pz[i] += ddz;
+            const double jump2 = jx * jx + ddy * ddy + ddz * ddz;
+            jumped |= !(jump2 <= max_step2); // also catches NaN
+            max_jump2 = std::max(max_jump2, jump2);
+            max_disp2 = std::max(max_disp2, px[i] * px[i] + py[i] * py[i] + pz[i] * pz[i]);
+            x[i] += ddx, y[i] += ddy, z[i] += ddz;
+            escaped |= !m_box.wrap(x[i], y[i], z[i], vx[i]);
+            ux[i] = vx[i] + half_dt * fx[i], uy[i] = vy[i] + half_dt * fy[i];
+            uz[i] = vz[i] + half_dt * fz[i];
+        }
+        if (jumped)
+            blewUp("a particle moved " + std::to_string(std::sqrt(max_jump2)) +
+                       " a in one step, more than half the skin (dt too large?)",
+                   m_step + 1);
+        if (escaped) blewUp("a particle left the box", m_step + 1);
+        m_since_build += dt;
+        if (!m_list.isValid(std::sqrt(max_disp2), shear, m_since_build)) {
+            for (std::size_t i = 0; i < n; ++i)
+                if (!std::isfinite(x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i]))
+                    blewUp("particle " + std::to_string(i) + " has a non-finite position or velocity",
+                           m_step + 1);
+            m_list.build(s, m_box);
+            std::fill(m_dx.begin(), m_dx.end(), 0.0);
+            std::fill(m_dy.begin(), m_dy.end(), 0.0);
+            std::fill(m_dz.begin(), m_dz.end(), 0.0);
+            m_since_build = 0.0;
+        }
+        ++m_step;
+        const bool sample = m_step % m_sample_interval == 0;
+        if (sample)
+            computeContactForces<Law, true>(law, s, m_box, m_list, &sums, ux, uy, uz);
+        else
+            computeContactForces<Law, false>(law, s, m_box, m_list, nullptr, ux, uy, uz);
+        for (std::size_t i = 0; i < n; ++i)
+            vx[i] += half_dt * fx[i], vy[i] += half_dt * fy[i], vz[i] += half_dt * fz[i];
+        if (sample) {
+            Sample smp;
+            smp.step = m_step;
+            smp.strain = shear * dt * static_cast<double>(m_step);
+            smp.values = measureObservables(s, m_box, sums);
+            for (double v : smp.values)
+                if (!std::isfinite(v)) blewUp("an observable is not finite", m_step);
+            const Phase phase = m_step > m_equil_steps ? Phase::Production : Phase::Equilibration;
+            if (phase == Phase::Production)
+                for (int o = 0; o < kObservableCount; ++o) m_stats[o].add(smp.values[o]);
+            if (sink) sink(smp, phase);
+        }
+    }
+}
+
+SimulationResult Simulation::result() const {
+    SimulationResult r;
+    for (int o = 0; o < kObservableCount; ++o) r.estimates[o] = m_stats[o].estimate();
+    const std::uint64_t prod = m_step > m_equil_steps ? m_step - m_equil_steps : 0;
+    r.strain = m_box.shearRate() * m_dt * static_cast<double>(prod);
+    r.steps = m_step;
+    r.preparation_s = m_preparation_s;
+    r.wall_s = m_preparation_s + m_stepping_s;
+    r.particle_steps_per_s =
+        m_stepping_s > 0 ? static_cast<double>(m_state.size()) * m_step / m_stepping_s : 0.0;
+    r.neighbour_builds = m_list.builds();
+    r.box_side = m_box.lz();
+    r.dt = m_dt;
+    r.sample_interval = m_sample_interval;
+    r.preparation = m_preparation;
+    return r;
+}
+
+} // namespace jamsweep

@@ -1,0 +1,89 @@
+#pragma once
+// One constant-volume sheared run: preparation, equilibration and production with steady-state
+// statistics. The contact law is chosen once per advance() call; the step loop is instantiated per
+// law, so no per-pair dispatch happens.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "engine/ContactLaw.hpp"
+#include "engine/LeesEdwardsBox.hpp"
+#include "engine/NeighbourList.hpp"
+#include "engine/Observables.hpp"
+#include "engine/Packing.hpp"
+#include "engine/ParticleState.hpp"
+#include "engine/SimulationConfig.hpp"
+#include "engine/SteadyStateStats.hpp"
+
+namespace jamsweep {
+
+enum class Phase { Equilibration, Production };
+
+// Called on every sample, in both phases (statistics use production samples only).
+using SampleSink = std::function<void(const Sample&, Phase)>;
+
+struct SimulationResult {
+    std::array<Estimate, kObservableCount> estimates;
+    double strain = 0.0;          // production strain averaged over
+    std::uint64_t steps = 0;      // steps taken, equilibration included
+    double wall_s = 0.0;          // preparation plus stepping
+    double preparation_s = 0.0;
+    double particle_steps_per_s = 0.0; // N * steps / stepping time
+    std::uint64_t neighbour_builds = 0;
+    double box_side = 0.0;
+    double dt = 0.0;
+    std::uint64_t sample_interval = 0;
+    RelaxationReport preparation;
+
+    const Estimate& operator[](Observable o) const { return estimates[o]; }
+};
+
+class Simulation {
+public:
+    // Validates the configuration, places and relaxes the packing, and starts the shear.
+    explicit Simulation(const SimulationConfig& config);
+    // Starts from a given state instead (tests, checkpoints): no preparation.
+    Simulation(const SimulationConfig& config, ParticleState state, LeesEdwardsBox box);
+
+    // Runs up to max_steps further steps, stopping at the end of production.
+    void advance(std::uint64_t max_steps, const SampleSink& sink = {});
+    // Runs to the end and returns the result.
+    SimulationResult run(const SampleSink& sink = {});
+    bool finished() const noexcept { return m_step >= m_total_steps; }
+    SimulationResult result() const;
+
+    const SimulationConfig& config() const noexcept { return m_config; }
+    const ParticleState& state() const noexcept { return m_state; }
+    const LeesEdwardsBox& box() const noexcept { return m_box; }
+    const ContactLaw& law() const noexcept { return m_law; }
+    const NeighbourList& neighbourList() const noexcept { return m_list; }
+    std::uint64_t step() const noexcept { return m_step; }
+    std::uint64_t totalSteps() const noexcept { return m_total_steps; }
+    std::uint64_t equilibrationStepCount() const noexcept { return m_equil_steps; }
+    double timeStep() const noexcept { return m_dt; }
+
+private:
+    void startShear();
+    template <class Law>
+    void advanceWith(const Law& law, std::uint64_t steps, const SampleSink& sink);
+
+    SimulationConfig m_config;
+    ContactLaw m_law;
+    ParticleState m_state;
+    LeesEdwardsBox m_box;
+    NeighbourList m_list;
+    double m_dt = 0.0;
+    std::uint64_t m_equil_steps = 0, m_total_steps = 0, m_sample_interval = 1;
+    std::uint64_t m_step = 0;
+    // displacement relative to the streaming flow since the last list build
+    std::vector<double> m_dx, m_dy, m_dz;
+    double m_since_build = 0.0;
+    // predicted full-step velocities for the dashpot
+    std::vector<double> m_ux, m_uy, m_uz;
+    std::array<BlockingAccumulator, kObservableCount> m_stats;
+    RelaxationReport m_preparation;
+    double m_preparation_s = 0.0, m_stepping_s = 0.0;
+};
+
+} // namespace jamsweep

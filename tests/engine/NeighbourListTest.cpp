@@ -1,0 +1,77 @@
+// The cell list with its Verlet skin against the O(N^2) search, during a long sheared run.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+#include "TestSystems.hpp"
+
+using namespace jamsweep;
+
+namespace {
+
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairSet listedPairs(const NeighbourList& list) {
+    PairSet out;
+    for (std::uint32_t i = 0; i + 1 < list.start().size(); ++i)
+        for (std::uint32_t k = list.start()[i]; k < list.start()[i + 1]; ++k)
+            out.insert({i, list.neighbours()[k]});
+    return out;
+}
+
+// Pairs of `list` that overlap now.
+PairSet contacts(const NeighbourList& list, const ParticleState& s, const LeesEdwardsBox& box) {
+    PairSet out;
+    for (const auto& [i, j] : listedPairs(list)) {
+        double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j], dvx = 0;
+        box.minimumImage(dx, dy, dz, dvx);
+        const double rs = s.radius[i] + s.radius[j];
+        if (dx * dx + dy * dy + dz * dz < rs * rs) out.insert({i, j});
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(NeighbourList, CellListAndSkinFindExactlyTheBruteForceContacts) {
+    SimulationConfig c;
+    c.n = 1728;
+    c.nu = 0.66;
+    c.shear_rate = 0.05; // fast shear: the offset wraps about every 20 time units
+    c.equilibrate_strain = 0.0;
+    c.production_strain = 4.0;
+    c.seed = 3;
+    Simulation sim(c);
+    int checks = 0;
+    std::size_t contact_total = 0;
+    std::uint64_t builds_before = sim.neighbourList().builds();
+    while (!sim.finished()) {
+        sim.advance(37);
+        const ParticleState& s = sim.state();
+        NeighbourList brute(0.5, c.skin);
+        brute.buildBruteForce(s, sim.box());
+        // the list in use, however stale, holds every contact
+        const PairSet expected = contacts(brute, s, sim.box());
+        EXPECT_EQ(contacts(sim.neighbourList(), s, sim.box()), expected) << "step " << sim.step();
+        // and a fresh cell-list build is exactly the brute-force list
+        NeighbourList fresh(0.5, c.skin);
+        fresh.build(s, sim.box());
+        EXPECT_EQ(listedPairs(fresh), listedPairs(brute)) << "step " << sim.step();
+        contact_total += expected.size();
+        ++checks;
+    }
+    EXPECT_GT(checks, 40);
+    EXPECT_GT(contact_total / checks, 1728u * 2) << "a dense packing has Z > 4";
+    EXPECT_GT(sim.neighbourList().builds() - builds_before, 10u) << "the list must be rebuilt";
+    EXPECT_GT(sim.box().shearRate() * sim.step() * sim.timeStep(), 3.9) << "several offset wraps";
+}
+
+TEST(NeighbourList, SmallBoxFallsBackToBruteForce) {
+    auto [s, box] = test::relaxedPacking(32, 0.5, 1);
+    NeighbourList a(0.5, 0.3), b(0.5, 0.3);
+    a.build(s, box);
+    b.buildBruteForce(s, box);
+    EXPECT_EQ(listedPairs(a), listedPairs(b));
+    EXPECT_GT(a.pairCount(), 0u);
+}

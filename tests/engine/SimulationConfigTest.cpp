@@ -1,0 +1,80 @@
+// Bad input is refused with a message that names the parameter.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "TestSystems.hpp"
+#include "engine/Simulation.hpp"
+
+using namespace jamsweep;
+
+namespace {
+
+std::string rejection(const SimulationConfig& c) {
+    try {
+        validate(c);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+TEST(SimulationConfig, DefaultsAreValid) { EXPECT_EQ(rejection(SimulationConfig{}), ""); }
+
+TEST(SimulationConfig, RejectsBadValuesNamingThem) {
+    auto with = [](auto edit) {
+        SimulationConfig c;
+        edit(c);
+        return rejection(c);
+    };
+    EXPECT_NE(with([](auto& c) { c.nu = 0.0; }).find("nu"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.nu = -0.3; }).find("nu"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.nu = 0.75; }).find("nu"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.nu = std::nan(""); }).find("nu"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.shear_rate = 0.0; }).find("gamma"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.shear_rate = -1e-3; }).find("gamma"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.n = 1730; }).find("n must"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.n = 0; }).find("n must"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.dt = 0.0; }).find("dt"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.dt = -0.01; }).find("dt"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.dt = 1.0; }).find("does not resolve"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.production_strain = 1e-6; }).find("prod-strain"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.n = 8; }).find("too small"), std::string::npos);
+}
+
+TEST(SimulationConfig, TheLargestResolvedStepIsAccepted) {
+    for (auto law : {ContactLawKind::Linear, ContactLawKind::Hertz, ContactLawKind::HertzRelative}) {
+        SimulationConfig c;
+        c.law = law;
+        const double dt_max = maxResolvedTimeStep(c);
+        EXPECT_GT(dt_max, defaultTimeStep(law)) << "the default must be resolved";
+        c.dt = dt_max;
+        EXPECT_EQ(rejection(c), "");
+        c.dt = dt_max * 1.01;
+        EXPECT_NE(rejection(c), "");
+    }
+}
+
+// A run that blows up is an error, never a result.
+TEST(Simulation, BlowUpIsReportedNotAveraged) {
+    SimulationConfig c;
+    c.n = 256;
+    c.shear_rate = 1e-2;
+    c.eta = 0.0;
+    c.dt = 2.0; // omega dt > 2: Verlet is unstable (validate() would refuse it; this bypasses it)
+    c.production_strain = 3.0;
+    c.sample_interval = 1;
+    auto [state, still] = test::relaxedPacking(256, 0.66, 2);
+    test::addRandomVelocities(state, 0.01, 3);
+    Simulation sim(c, state, LeesEdwardsBox(still.lx(), still.ly(), still.lz(), c.shear_rate));
+    try {
+        sim.run();
+        FAIL() << "expected the run to blow up";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::RunFailed);
+        EXPECT_NE(std::string(e.what()).find("blew up"), std::string::npos);
+    }
+}
