@@ -17,6 +17,7 @@ struct SimulateOptions {
     std::string law = "linear";
     double dt = 0.0;
     bool dt_given = false;
+    long long n = 1728; // signed, so that a negative value is reported rather than wrapped
     bool json = false;
 };
 
@@ -84,7 +85,7 @@ void addSimulateCommand(CLI::App& app) {
     SimulationConfig& c = opt->config;
     cmd->add_option("--nu", c.nu, "Volume fraction nu")->required();
     cmd->add_option("--gamma", c.shear_rate, "Dimensionless shear rate Gamma = gamma sqrt(m/k)")->required();
-    cmd->add_option("--n", c.n, "Number of particles, a positive multiple of 4")->capture_default_str();
+    cmd->add_option("--n", opt->n, "Number of particles, a positive multiple of 4")->capture_default_str();
     cmd->add_option("--law", opt->law, "Contact law: linear, hertz or hertz-relative")->capture_default_str();
     cmd->add_option("--eta", c.eta, "Damping input, eta/sqrt(k m) for the linear law")->capture_default_str();
     cmd->add_option("--dt", opt->dt, "Time step in sqrt(m/k) (default: the law's, see docs/timestep.md)");
@@ -96,6 +97,8 @@ void addSimulateCommand(CLI::App& app) {
     cmd->add_flag("--json", opt->json, "Print one JSON object");
     cmd->callback([opt]() {
         SimulationConfig config = opt->config;
+        if (opt->n <= 0) throwInvalid("n must be a positive multiple of 4, got " + std::to_string(opt->n));
+        config.n = static_cast<std::size_t>(opt->n);
         config.law = parseLaw(opt->law);
         if (opt->dt_given) config.dt = opt->dt;
         validate(config);

@@ -29,7 +29,7 @@ inline ContactLawKind parseLaw(std::string_view name) {
     if (name == "linear") return ContactLawKind::Linear;
     if (name == "hertz") return ContactLawKind::Hertz;
     if (name == "hertz-relative") return ContactLawKind::HertzRelative;
-    throwInvalid("unknown contact law '" + std::string(name) +
+    throwInvalid("law: unknown contact law '" + std::string(name) +
                  "' (expected linear, hertz or hertz-relative)");
 }
 

@@ -24,7 +24,7 @@ struct SimulationConfig {
     std::uint64_t seed = 1;
     double equilibrate_strain = 2.0;
     double production_strain = 5.0;
-    double skin = 0.3;            // Verlet skin [a]
+    double skin = 0.2;            // Verlet skin [a]; bench/engine_bench --skin measures the choice
     std::uint64_t sample_interval = 0; // steps between samples; 0 picks one (sampleInterval())
 };
 

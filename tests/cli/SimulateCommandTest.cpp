@@ -1,0 +1,91 @@
+// The `jamsweep simulate` command as a user runs it: JSON keys, digits, and bad input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct Outcome {
+    int exit_code = -1;
+    std::string out; // stdout and stderr together
+};
+
+Outcome runJamsweep(const std::string& args) {
+    const std::string cmd = std::string(JAMSWEEP_BINARY) + " " + args + " 2>&1";
+    Outcome o;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return o;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), p)) o.out += buf.data();
+    const int status = pclose(p);
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return o;
+}
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+} // namespace
+
+TEST(SimulateCommand, JsonHasTheDocumentedKeysAndFullPrecision) {
+    const Outcome o = runJamsweep("simulate --nu 0.62 --gamma 0.05 --n 256 --prod-strain 2 --json");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_EQ(lineCount(o.out), 1);
+    for (const char* key : {"sigma", "sigma_err", "pi", "pi_err", "temperature", "temperature_err",
+                            "coordination", "strain", "steps", "wall_s", "particle_steps_per_s"})
+    {
+        std::string quoted = "\"";
+        quoted += key;
+        quoted += "\": ";
+        EXPECT_NE(o.out.find(quoted), std::string::npos) << key;
+    }
+    EXPECT_EQ(o.out.find("nan"), std::string::npos);
+    // 17 significant digits: sigma is printed as 0.00xxxxxxxxxxxxxxxxx
+    const auto pos = o.out.find("\"sigma\": ");
+    const std::string value = o.out.substr(pos + 9, o.out.find(',', pos) - pos - 9);
+    int digits = 0;
+    bool leading = true;
+    for (char c : value) {
+        if (c >= '1' && c <= '9') leading = false;
+        if (!leading && c >= '0' && c <= '9') ++digits;
+        if (c == 'e') break;
+    }
+    EXPECT_GE(digits, 16) << value; // %.17g drops trailing zeros only
+}
+
+TEST(SimulateCommand, TextOutputShowsTheMainObservables) {
+    const Outcome o = runJamsweep("simulate --nu 0.62 --gamma 0.05 --n 256 --prod-strain 2");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    for (const char* label : {"Sigma", "Pi", "T ", "Z ", "particle-steps/s", "steps"})
+        EXPECT_NE(o.out.find(label), std::string::npos) << label;
+}
+
+TEST(SimulateCommand, BadInputIsOneLineNamingTheArgumentWithExitCode2) {
+    struct Case {
+        const char* args;
+        const char* names;
+    };
+    for (const Case c : {Case{"--nu 0 --gamma 1e-3", "nu"}, Case{"--nu -0.5 --gamma 1e-3", "nu"},
+                         Case{"--nu 0.9 --gamma 1e-3", "nu"}, Case{"--nu 0.64 --gamma 0", "gamma"},
+                         Case{"--nu 0.64 --gamma -1", "gamma"},
+                         Case{"--nu 0.64 --gamma 1e-3 --n 1001", "n must"},
+                         Case{"--nu 0.64 --gamma 1e-3 --n -4", "n must"},
+                         Case{"--nu 0.64 --gamma 1e-3 --dt 0", "dt"},
+                         Case{"--nu 0.64 --gamma 1e-3 --dt -0.1", "dt"},
+                         Case{"--nu 0.64 --gamma 1e-3 --dt 0.9", "dt"},
+                         Case{"--nu 0.64 --gamma 1e-3 --law hooke", "law"},
+                         Case{"--nu abc --gamma 1e-3", "--nu"}, Case{"--gamma 1e-3", "--nu"},
+                         Case{"--nu nan --gamma 1e-3", "nu"}}) {
+        const Outcome o = runJamsweep(std::string("simulate ") + c.args);
+        EXPECT_EQ(o.exit_code, 2) << c.args << ": " << o.out;
+        EXPECT_EQ(lineCount(o.out), 1) << c.args << ": " << o.out;
+        EXPECT_NE(o.out.find(c.names), std::string::npos) << c.args << ": " << o.out;
+        EXPECT_EQ(o.out.rfind("jamsweep: error: ", 0), 0u) << o.out;
+    }
+}
