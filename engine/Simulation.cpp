@@ -47,6 +47,43 @@ Simulation::Simulation(const SimulationConfig& config, ParticleState state, Lees
                m_law);
 }
 
+Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot& snap)
+    : m_config(config), m_law(makeContactLaw(config.law, config.eta)), m_state(snap.state),
+      m_box(snap.lx, snap.ly, snap.lz, config.shear_rate) {
+    validate(config);
+    const std::size_t n = m_state.size();
+    if (n != config.n || snap.disp_x.size() != n || snap.disp_y.size() != n ||
+        snap.disp_z.size() != n || snap.list_start.size() != n + 1)
+        throw Error(ErrorCode::Storage, "the checkpoint does not match the task (particle count)");
+    startShear();
+    m_box.setOffset(snap.offset);
+    m_step = snap.step;
+    m_dx = snap.disp_x, m_dy = snap.disp_y, m_dz = snap.disp_z;
+    m_since_build = snap.since_build;
+    m_list.restore(snap.list_start, snap.list_neighbours, snap.list_builds);
+    for (int o = 0; o < kObservableCount; ++o) m_stats[o].restore(snap.stats[o]);
+    m_preparation = snap.preparation;
+    m_preparation_s = snap.preparation_s;
+    m_stepping_s = snap.stepping_s;
+}
+
+SimulationSnapshot Simulation::snapshot() const {
+    SimulationSnapshot snap;
+    snap.state = m_state;
+    snap.lx = m_box.lx(), snap.ly = m_box.ly(), snap.lz = m_box.lz(), snap.offset = m_box.offset();
+    snap.step = m_step;
+    snap.disp_x = m_dx, snap.disp_y = m_dy, snap.disp_z = m_dz;
+    snap.since_build = m_since_build;
+    snap.list_start = m_list.start();
+    snap.list_neighbours = m_list.neighbours();
+    snap.list_builds = m_list.builds();
+    for (int o = 0; o < kObservableCount; ++o) snap.stats[o] = m_stats[o].levels();
+    snap.preparation = m_preparation;
+    snap.preparation_s = m_preparation_s;
+    snap.stepping_s = m_stepping_s;
+    return snap;
+}
+
 void Simulation::startShear() {
     m_dt = effectiveTimeStep(m_config);
     if (m_config.shear_rate > 0.0) {

@@ -14,6 +14,7 @@
 #include "engine/Packing.hpp"
 #include "engine/ParticleState.hpp"
 #include "engine/SimulationConfig.hpp"
+#include "engine/SimulationSnapshot.hpp"
 #include "engine/SteadyStateStats.hpp"
 
 namespace jamsweep {
@@ -43,8 +44,12 @@ class Simulation {
 public:
     // Validates the configuration, places and relaxes the packing, and starts the shear.
     explicit Simulation(const SimulationConfig& config);
-    // Starts from a given state instead (tests, checkpoints): no preparation.
+    // Starts from a given state instead (tests): no preparation and no validation.
     Simulation(const SimulationConfig& config, ParticleState state, LeesEdwardsBox box);
+    // Continues a run from its snapshot; the continuation is bitwise that of the original.
+    Simulation(const SimulationConfig& config, const SimulationSnapshot& snapshot);
+
+    SimulationSnapshot snapshot() const;
 
     // Runs up to max_steps further steps, stopping at the end of production.
     void advance(std::uint64_t max_steps, const SampleSink& sink = {});

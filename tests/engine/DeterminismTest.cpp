@@ -49,3 +49,31 @@ TEST(Determinism, OtherSeedOtherPacking) {
     Simulation a(smallRun(4)), b(smallRun(5));
     EXPECT_FALSE(sameBits(a.state().x[0], b.state().x[0]));
 }
+
+// A run continued from a snapshot is bitwise the uninterrupted run: the basis of exact resume.
+TEST(Determinism, ContinuingFromASnapshotIsBitwiseIdentical) {
+    const SimulationConfig c = smallRun(8);
+    Simulation whole(c);
+    whole.run();
+    Simulation first(c);
+    first.advance(first.totalSteps() / 3 + 7);
+    const SimulationSnapshot snap = first.snapshot();
+    Simulation second(c, snap);
+    EXPECT_EQ(second.step(), first.step());
+    second.run();
+    for (int o = 0; o < kObservableCount; ++o) {
+        EXPECT_TRUE(sameBits(whole.result().estimates[o].mean, second.result().estimates[o].mean))
+            << kObservableNames[o];
+        EXPECT_TRUE(sameBits(whole.result().estimates[o].error, second.result().estimates[o].error));
+    }
+    for (std::size_t i = 0; i < whole.state().size(); ++i)
+        ASSERT_TRUE(sameBits(whole.state().vx[i], second.state().vx[i]));
+}
+
+TEST(Determinism, ASnapshotOfAnotherSizeIsRefused) {
+    Simulation a(smallRun(8));
+    SimulationSnapshot snap = a.snapshot();
+    SimulationConfig other = smallRun(8);
+    other.n = 512;
+    EXPECT_THROW(Simulation(other, snap), Error);
+}

@@ -1,0 +1,28 @@
+#pragma once
+// Everything a run needs to continue bit for bit: the store writes it as a checkpoint and the
+// engine restores from it. Plain data; the engine's internals stay private.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/Observables.hpp"
+#include "engine/Packing.hpp"
+#include "engine/ParticleState.hpp"
+#include "engine/SteadyStateStats.hpp"
+
+namespace jamsweep {
+
+struct SimulationSnapshot {
+    ParticleState state; // forces included: the next half kick uses them
+    double lx = 0, ly = 0, lz = 0, offset = 0;
+    std::uint64_t step = 0;
+    std::vector<double> disp_x, disp_y, disp_z; // displacement relative to the flow since the build
+    double since_build = 0;
+    std::vector<std::uint32_t> list_start, list_neighbours;
+    std::uint64_t list_builds = 0;
+    std::array<std::vector<BlockingAccumulator::Level>, kObservableCount> stats;
+    RelaxationReport preparation;
+    double preparation_s = 0, stepping_s = 0;
+};
+
+} // namespace jamsweep
