@@ -27,14 +27,15 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-execute_process(COMMAND git describe --always --dirty --tags
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE JAMSWEEP_GIT_DESCRIBE
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT JAMSWEEP_GIT_DESCRIBE)
-    set(JAMSWEEP_GIT_DESCRIBE "unknown")
-endif()
+add_custom_target(jamsweep_version
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DOUTPUT=${PROJECT_BINARY_DIR}/generated/jamsweep_version.hpp
+            -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake
+    BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/jamsweep_version.hpp)
 
 add_subdirectory(engine)
+add_subdirectory(store)
+add_subdirectory(sweep)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

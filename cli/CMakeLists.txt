@@ -1,3 +1,5 @@
-add_executable(jamsweep main.cpp SimulateCommand.cpp)
-target_link_libraries(jamsweep PRIVATE jamsweep_engine CLI11::CLI11)
-target_compile_definitions(jamsweep PRIVATE JAMSWEEP_VERSION="${JAMSWEEP_GIT_DESCRIBE}")
+add_executable(jamsweep main.cpp QueryCommand.cpp RunCommand.cpp SimulateCommand.cpp
+    StatusCommand.cpp StopSignal.cpp)
+target_link_libraries(jamsweep PRIVATE jamsweep_sweep jamsweep_engine CLI11::CLI11)
+target_include_directories(jamsweep PRIVATE ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(jamsweep jamsweep_version)

@@ -4,18 +4,22 @@
 #include <cstdio>
 #include <exception>
 
+#include "cli/QueryCommand.hpp"
+#include "cli/RunCommand.hpp"
 #include "cli/SimulateCommand.hpp"
+#include "cli/StatusCommand.hpp"
 #include "engine/Error.hpp"
-
-#ifndef JAMSWEEP_VERSION
-#define JAMSWEEP_VERSION "unknown"
-#endif
+#include "jamsweep_version.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"jamsweep: parameter sweeps of sheared frictionless granular packings"};
     app.set_version_flag("--version", JAMSWEEP_VERSION);
     app.require_subcommand(1);
+    int exit_code = 0;
     jamsweep::cli::addSimulateCommand(app);
+    jamsweep::cli::addRunCommands(app, exit_code);
+    jamsweep::cli::addStatusCommand(app);
+    jamsweep::cli::addQueryCommand(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -34,5 +38,5 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "jamsweep: internal error: %s\n", e.what());
         return 1;
     }
-    return 0;
+    return exit_code;
 }

@@ -15,12 +15,16 @@ enum class ErrorCode {
 
 class Error : public std::runtime_error {
 public:
-    Error(ErrorCode code, const std::string& message) : std::runtime_error(message), m_code(code) {}
+    Error(ErrorCode code, const std::string& message, int detail = 0)
+        : std::runtime_error(message), m_code(code), m_detail(detail) {}
     ErrorCode code() const noexcept { return m_code; }
+    // The underlying library's own code where there is one (SQLite's extended result code).
+    int detail() const noexcept { return m_detail; }
     int exitCode() const noexcept { return static_cast<int>(m_code); }
 
 private:
     ErrorCode m_code;
+    int m_detail;
 };
 
 [[noreturn]] inline void throwInvalid(const std::string& message) {

@@ -16,3 +16,23 @@ target_link_libraries(cli_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
 add_dependencies(cli_tests jamsweep)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(sweep_campaign_tests sweep/CampaignTest.cpp)
+target_link_libraries(sweep_campaign_tests PRIVATE jamsweep_sweep GTest::gtest_main)
+target_compile_definitions(sweep_campaign_tests PRIVATE
+    JAMSWEEP_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns")
+gtest_discover_tests(sweep_campaign_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(store_runfile_tests store/RunFileTest.cpp)
+target_link_libraries(store_runfile_tests PRIVATE jamsweep_store GTest::gtest_main)
+gtest_discover_tests(store_runfile_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(store_tests store/ResultStoreTest.cpp)
+target_link_libraries(store_tests PRIVATE jamsweep_store GTest::gtest_main SQLite::SQLite3)
+gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(sweep_tests sweep/TaskIdentityTest.cpp sweep/ResumeTest.cpp)
+target_link_libraries(sweep_tests PRIVATE jamsweep_sweep GTest::gtest_main)
+target_compile_definitions(sweep_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
+add_dependencies(sweep_tests jamsweep)
+gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,150 @@
+#include "cli/QueryCommand.hpp"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/DatabaseArgument.hpp"
+#include "cli/JsonObject.hpp"
+#include "store/ResultStore.hpp"
+
+namespace jamsweep::cli {
+
+namespace {
+
+struct QueryOptions {
+    std::string target, db, format = "table", campaign, law, sql;
+    std::optional<double> nu_min, nu_max, gamma_min, gamma_max;
+};
+
+struct Cell {
+    int type = SQLITE_NULL;
+    double d = 0;
+    long long i = 0;
+    std::string s;
+};
+
+std::string csvQuote(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+std::string text(const Cell& c, bool full_precision) {
+    switch (c.type) {
+    case SQLITE_NULL: return "";
+    case SQLITE_INTEGER: return std::to_string(c.i);
+    case SQLITE_FLOAT: {
+        if (full_precision) return formatDouble(c.d);
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", c.d);
+        return buf;
+    }
+    default: return c.s;
+    }
+}
+
+void print(sql::Statement& st, const std::string& format) {
+    const int ncol = st.columnCount();
+    std::vector<std::string> names;
+    for (int i = 0; i < ncol; ++i) names.push_back(st.columnName(i));
+    std::vector<std::vector<Cell>> rows;
+    while (st.step()) {
+        std::vector<Cell> row(ncol);
+        for (int i = 0; i < ncol; ++i) {
+            row[i].type = st.columnType(i);
+            if (row[i].type == SQLITE_FLOAT) row[i].d = st.getDouble(i);
+            else if (row[i].type == SQLITE_INTEGER) row[i].i = st.getInt(i);
+            else if (row[i].type != SQLITE_NULL) row[i].s = st.getText(i);
+        }
+        rows.push_back(std::move(row));
+    }
+    if (format == "csv") {
+        for (int i = 0; i < ncol; ++i) std::printf("%s%s", i ? "," : "", csvQuote(names[i]).c_str());
+        std::printf("\n");
+        for (const auto& row : rows) {
+            for (int i = 0; i < ncol; ++i) std::printf("%s%s", i ? "," : "", csvQuote(text(row[i], true)).c_str());
+            std::printf("\n");
+        }
+    } else if (format == "json") {
+        std::printf("[");
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+            JsonObject j;
+            for (int i = 0; i < ncol; ++i) {
+                const Cell& c = rows[r][i];
+                if (c.type == SQLITE_FLOAT) j.add(names[i], c.d);
+                else if (c.type == SQLITE_INTEGER) j.add(names[i], static_cast<double>(c.i));
+                else if (c.type == SQLITE_NULL) j.add(names[i], std::numeric_limits<double>::quiet_NaN());
+                else j.add(names[i], c.s);
+            }
+            std::printf("%s\n%s", r ? "," : "", j.str().c_str());
+        }
+        std::printf("%s]\n", rows.empty() ? "" : "\n");
+    } else {
+        std::vector<std::size_t> width(ncol);
+        for (int i = 0; i < ncol; ++i) width[i] = names[i].size();
+        for (const auto& row : rows)
+            for (int i = 0; i < ncol; ++i) width[i] = std::max(width[i], text(row[i], false).size());
+        for (int i = 0; i < ncol; ++i) std::printf("%s%-*s", i ? "  " : "", static_cast<int>(width[i]), names[i].c_str());
+        std::printf("\n");
+        for (const auto& row : rows) {
+            for (int i = 0; i < ncol; ++i)
+                std::printf("%s%-*s", i ? "  " : "", static_cast<int>(width[i]), text(row[i], false).c_str());
+            std::printf("\n");
+        }
+    }
+}
+
+} // namespace
+
+void addQueryCommand(CLI::App& app) {
+    auto opt = std::make_shared<QueryOptions>();
+    CLI::App* cmd = app.add_subcommand("query", "Results as a table, CSV or JSON (read-only)");
+    cmd->add_option("target", opt->target, "Campaign file (.toml) or database");
+    cmd->add_option("--db", opt->db, "Results database");
+    cmd->add_option("--format", opt->format, "table, csv or json")
+        ->check(CLI::IsMember({"table", "csv", "json"}))
+        ->capture_default_str();
+    cmd->add_option("--campaign", opt->campaign, "Only this campaign");
+    cmd->add_option("--law", opt->law, "Only this contact law");
+    cmd->add_option("--nu-min", opt->nu_min, "Smallest nu");
+    cmd->add_option("--nu-max", opt->nu_max, "Largest nu");
+    cmd->add_option("--gamma-min", opt->gamma_min, "Smallest Gamma");
+    cmd->add_option("--gamma-max", opt->gamma_max, "Largest Gamma");
+    cmd->add_option("--sql", opt->sql, "A read-only SQL statement instead of the filters");
+    cmd->callback([opt]() {
+        ResultStore store = ResultStore::openForReading(resolveDatabase(opt->target, opt->db));
+        if (!opt->sql.empty()) {
+            auto st = store.database().prepare(opt->sql);
+            print(st, opt->format);
+            return;
+        }
+        std::string where;
+        auto add = [&](const std::string& clause) { where += (where.empty() ? " WHERE " : " AND ") + clause; };
+        if (!opt->campaign.empty()) add("campaign = ?1");
+        if (!opt->law.empty()) add("law = ?2");
+        if (opt->nu_min) add("nu >= ?3");
+        if (opt->nu_max) add("nu <= ?4");
+        if (opt->gamma_min) add("gamma >= ?5");
+        if (opt->gamma_max) add("gamma <= ?6");
+        auto st = store.database().prepare(
+            "SELECT campaign, law, n, eta, dt, nu, gamma, seed, sigma, sigma_err, pi, pi_err, temperature, "
+            "temperature_err, coordination, coordination_err, strain, inertial_number, friction FROM results" +
+            where + " ORDER BY campaign, law, nu, gamma, seed");
+        if (!opt->campaign.empty()) st.bind(1, opt->campaign);
+        if (!opt->law.empty()) st.bind(2, opt->law);
+        if (opt->nu_min) st.bind(3, *opt->nu_min);
+        if (opt->nu_max) st.bind(4, *opt->nu_max);
+        if (opt->gamma_min) st.bind(5, *opt->gamma_min);
+        if (opt->gamma_max) st.bind(6, *opt->gamma_max);
+        print(st, opt->format);
+    });
+}
+
+} // namespace jamsweep::cli

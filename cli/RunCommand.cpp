@@ -1,0 +1,120 @@
+#include "cli/RunCommand.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "cli/StopSignal.hpp"
+#include "jamsweep_version.hpp"
+#include "sweep/CampaignRun.hpp"
+
+namespace jamsweep::cli {
+
+namespace {
+
+struct RunOptions {
+    std::string target; // campaign file, or database for resume
+    std::string db;
+    int threads = 0;
+    int max_attempts = 0;
+    double checkpoint_interval_s = 0;
+};
+
+std::string hostName() {
+    char buf[256] = {};
+    if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+    return buf;
+}
+
+bool isCampaignFile(const std::string& path) {
+    return path.size() > 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
+}
+
+// Runs the campaigns against one database; returns the process exit code.
+int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::path& db_path,
+                 const RunOptions& opt, const std::string& resume_hint) {
+    ResultStore store = ResultStore::openForWriting(db_path);
+    const std::atomic<bool>& stop = installStopHandlers();
+    Progress progress(stdout, isatty(STDOUT_FILENO) != 0);
+    int exit_code = 0;
+    for (Campaign campaign : campaigns) {
+        if (opt.max_attempts > 0) campaign.max_attempts = opt.max_attempts;
+        if (opt.checkpoint_interval_s > 0) campaign.checkpoint_interval_s = opt.checkpoint_interval_s;
+        const PreparedCampaign prepared = prepareCampaign(store, campaign);
+        std::printf("campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
+                    "from an interrupted process, %zu retried); database %s\n",
+                    campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
+                    prepared.open.size(), prepared.interrupted_reset, prepared.retried,
+                    db_path.c_str());
+        if (prepared.open.empty()) continue;
+        SweepOptions so;
+        so.threads = opt.threads;
+        so.checkpoint_interval_s = campaign.checkpoint_interval_s;
+        so.host = hostName();
+        so.code_version = JAMSWEEP_VERSION;
+        so.stop = &stop;
+        so.progress = &progress;
+        const SweepReport r = runSweep(store, prepared.open, so);
+        std::printf("sweep efficiency %.3f (busy %.1f core-s / (%d threads x %.1f s wall))\n",
+                    r.efficiency(), r.busy_s, r.threads, r.wall_s);
+        if (r.failed > 0) {
+            std::printf("%d tasks failed; their errors are in the database (jamsweep status %s)\n",
+                        r.failed, db_path.c_str());
+            exit_code = 3;
+        }
+        if (stop.load()) {
+            std::printf("interrupted: %d running tasks checkpointed. Resume with:\n  %s\n",
+                        r.interrupted, resume_hint.c_str());
+            return 128 + (stopSignal() ? stopSignal() : 2);
+        }
+    }
+    return exit_code;
+}
+
+} // namespace
+
+void addRunCommands(CLI::App& app, int& exit_code) {
+    auto opt = std::make_shared<RunOptions>();
+    for (const char* name : {"run", "resume"}) {
+        const bool resume = std::string(name) == "resume";
+        CLI::App* cmd = app.add_subcommand(
+            name, resume ? "Continue a campaign (file) or every campaign of a database"
+                         : "Run a campaign file, continuing it if it has started");
+        cmd->add_option(resume ? "target" : "file", opt->target,
+                        resume ? "Campaign file (.toml) or database" : "Campaign file (.toml)")
+            ->required();
+        cmd->add_option("--db", opt->db, "Results database (default: <campaign name>.sqlite beside the file)");
+        cmd->add_option("--threads", opt->threads, "Worker threads (default: all cores)")
+            ->check(CLI::PositiveNumber);
+        cmd->add_option("--max-attempts", opt->max_attempts, "Attempts per task (overrides run.max_attempts)")
+            ->check(CLI::PositiveNumber);
+        cmd->add_option("--checkpoint-interval", opt->checkpoint_interval_s,
+                        "Seconds between checkpoints (overrides run.checkpoint_interval_s)")
+            ->check(CLI::PositiveNumber);
+        cmd->callback([opt, &exit_code, resume]() {
+            if (isCampaignFile(opt->target) || !resume) {
+                const Campaign c = loadCampaign(opt->target);
+                const std::filesystem::path db = opt->db.empty() ? defaultDatabasePath(c) : std::filesystem::path(opt->db);
+                exit_code = runCampaigns({c}, db, *opt, "jamsweep resume " + opt->target +
+                                                            (opt->db.empty() ? "" : " --db " + opt->db));
+                return;
+            }
+            // A database: resume every campaign stored in it, from the text it was run with.
+            std::vector<Campaign> campaigns;
+            {
+                ResultStore store = ResultStore::openForReading(opt->target);
+                for (const StoredCampaign& sc : store.campaigns()) {
+                    Campaign c = parseCampaign(sc.text, sc.file_path.empty() ? sc.name : sc.file_path);
+                    c.path = sc.file_path;
+                    campaigns.push_back(std::move(c));
+                }
+            }
+            if (campaigns.empty()) throwInvalid(opt->target + ": the database holds no campaign");
+            exit_code = runCampaigns(campaigns, opt->target, *opt, "jamsweep resume " + opt->target);
+        });
+    }
+}
+
+} // namespace jamsweep::cli

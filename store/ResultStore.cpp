@@ -1,0 +1,402 @@
+#include "store/ResultStore.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <system_error>
+
+#include "engine/Error.hpp"
+
+namespace jamsweep {
+
+namespace {
+
+std::string utcNow() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+// The results table: for each observable its mean, standard error and effective samples.
+std::string resultColumnsDdl() {
+    std::string ddl;
+    for (auto name : kObservableNames) {
+        const std::string n(name);
+        ddl += "    " + n + " REAL NOT NULL,\n    " + n + "_err REAL,\n    " + n + "_neff REAL,\n";
+    }
+    return ddl;
+}
+
+std::string schemaSql() {
+    return R"sql(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE campaigns (
+    id INTEGER PRIMARY KEY,
+    name TEXT NOT NULL UNIQUE,
+    file_path TEXT NOT NULL,
+    file_text TEXT NOT NULL,
+    file_hash TEXT NOT NULL,
+    created_at TEXT NOT NULL,
+    updated_at TEXT NOT NULL
+);
+CREATE TABLE tasks (
+    id INTEGER PRIMARY KEY,
+    key TEXT NOT NULL UNIQUE,
+    hash TEXT NOT NULL UNIQUE,
+    law TEXT NOT NULL,
+    n INTEGER NOT NULL,
+    eta REAL NOT NULL,
+    dt REAL NOT NULL,
+    skin REAL NOT NULL,
+    equilibrate_strain REAL NOT NULL,
+    production_strain REAL NOT NULL,
+    nu REAL NOT NULL,
+    gamma REAL NOT NULL,
+    seed INTEGER NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('pending', 'running', 'done', 'failed')),
+    attempts INTEGER NOT NULL DEFAULT 0,
+    error TEXT,
+    cost REAL NOT NULL,
+    run_file TEXT NOT NULL,
+    created_at TEXT NOT NULL,
+    started_at TEXT,
+    finished_at TEXT,
+    wall_s REAL,
+    host TEXT,
+    code_version TEXT
+);
+CREATE INDEX tasks_status ON tasks(status);
+CREATE TABLE campaign_tasks (
+    campaign_id INTEGER NOT NULL REFERENCES campaigns(id),
+    task_id INTEGER NOT NULL REFERENCES tasks(id),
+    PRIMARY KEY (campaign_id, task_id)
+) WITHOUT ROWID;
+CREATE TABLE task_errors (
+    task_id INTEGER NOT NULL REFERENCES tasks(id),
+    attempt INTEGER NOT NULL,
+    error TEXT NOT NULL,
+    at TEXT NOT NULL
+);
+CREATE TABLE task_results (
+    task_id INTEGER PRIMARY KEY REFERENCES tasks(id),
+)sql" + resultColumnsDdl() +
+           R"sql(    strain REAL NOT NULL,
+    steps INTEGER NOT NULL,
+    samples INTEGER NOT NULL,
+    errors_converged INTEGER NOT NULL,
+    inertial_number REAL,
+    inertial_number_err REAL,
+    friction REAL,
+    friction_err REAL,
+    particle_steps_per_s REAL,
+    recorded_at TEXT NOT NULL
+);
+CREATE VIEW results AS
+SELECT c.name AS campaign, t.law, t.n, t.eta, t.dt, t.nu, t.gamma, t.seed,
+       r.sigma, r.sigma_err, r.pi, r.pi_err, r.temperature, r.temperature_err,
+       r.coordination, r.coordination_err, r.strain,
+       r.pressure, r.pressure_err, r.n1, r.n1_err, r.n2, r.n2_err,
+       r.dissipation, r.dissipation_err, r.elastic_energy, r.elastic_energy_err,
+       r.sigma_neff, r.pi_neff, r.errors_converged,
+       r.inertial_number, r.inertial_number_err, r.friction, r.friction_err,
+       t.equilibrate_strain, t.production_strain, t.key AS task_key, t.hash AS task_hash
+FROM task_results r JOIN tasks t ON t.id = r.task_id
+JOIN campaign_tasks ct ON ct.task_id = t.id JOIN campaigns c ON c.id = ct.campaign_id;
+)sql";
+}
+
+} // namespace
+
+std::string_view statusName(TaskStatus s) {
+    switch (s) {
+    case TaskStatus::Pending: return "pending";
+    case TaskStatus::Running: return "running";
+    case TaskStatus::Done: return "done";
+    case TaskStatus::Failed: return "failed";
+    }
+    return "?";
+}
+
+TaskStatus parseStatus(std::string_view s) {
+    if (s == "pending") return TaskStatus::Pending;
+    if (s == "running") return TaskStatus::Running;
+    if (s == "done") return TaskStatus::Done;
+    if (s == "failed") return TaskStatus::Failed;
+    throw Error(ErrorCode::Storage, "unknown task status '" + std::string(s) + "' in the database");
+}
+
+ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
+    ResultStore store;
+    store.m_path = path;
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec))
+        throw Error(ErrorCode::Storage, path.string() + ": not a regular file");
+    if (!exists && !path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), ec))
+        throw Error(ErrorCode::Storage, path.string() + ": the directory does not exist");
+    store.m_lock = std::make_unique<ProcessLock>(path);
+    store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadWriteCreate);
+    store.checkSchema(true);
+    store.m_db->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
+    return store;
+}
+
+ResultStore ResultStore::openForReading(const std::filesystem::path& path) {
+    ResultStore store;
+    store.m_path = path;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error(ErrorCode::Storage, path.string() + ": no such database");
+    store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
+    store.checkSchema(false);
+    store.m_db->exec("PRAGMA query_only = ON;");
+    return store;
+}
+
+void ResultStore::checkSchema(bool may_create) {
+    // Reading the header first: a file that is not a database fails here, before any write.
+    std::int64_t app = 0, version = 0, objects = 0;
+    try {
+        app = m_db->queryInt("PRAGMA application_id");
+        version = m_db->queryInt("PRAGMA user_version");
+        objects = m_db->queryInt("SELECT count(*) FROM sqlite_master");
+    } catch (const Error& e) {
+        throw Error(ErrorCode::Storage, m_path.string() + ": not a jamsweep database (" + e.what() + ")",
+                    e.detail());
+    }
+    if (app == 0 && version == 0 && objects == 0) {
+        if (!may_create) throw Error(ErrorCode::Storage, m_path.string() + ": the database is empty");
+        sql::Transaction tx(*m_db);
+        m_db->exec(schemaSql());
+        m_db->exec("PRAGMA application_id = " + std::to_string(kApplicationId) +
+                   "; PRAGMA user_version = " + std::to_string(kSchemaVersion) + ";");
+        auto st = m_db->prepare("INSERT INTO meta(key, value) VALUES (?, ?)");
+        st.bind(1, std::string("schema_version")).bind(2, std::to_string(kSchemaVersion)).run();
+        st.bind(1, std::string("created_at")).bind(2, utcNow()).run();
+        tx.commit();
+        return;
+    }
+    if (app != kApplicationId)
+        throw Error(ErrorCode::Storage,
+                    m_path.string() + ": not a jamsweep database (SQLite application_id " + std::to_string(app) + ")");
+    if (version != kSchemaVersion)
+        throw Error(ErrorCode::Storage, m_path.string() + ": schema version " + std::to_string(version) +
+                                            " is not supported (this jamsweep reads version " +
+                                            std::to_string(kSchemaVersion) + ")");
+}
+
+std::filesystem::path ResultStore::runsDirectory() const {
+    return m_path.parent_path() / (m_path.stem().string() + ".runs");
+}
+
+std::int64_t ResultStore::upsertCampaign(const std::string& name, const std::string& file_path,
+                                         const std::string& text, const std::string& hash) {
+    sql::Transaction tx(*m_db);
+    const std::string now = utcNow();
+    auto find = m_db->prepare("SELECT id FROM campaigns WHERE name = ?");
+    find.bind(1, name);
+    std::int64_t id = 0;
+    if (find.step()) {
+        id = find.getInt(0);
+        auto up = m_db->prepare(
+            "UPDATE campaigns SET file_path = ?, file_text = ?, file_hash = ?, updated_at = ? WHERE id = ?");
+        up.bind(1, file_path).bind(2, text).bind(3, hash).bind(4, now).bind(5, id).run();
+    } else {
+        auto ins = m_db->prepare("INSERT INTO campaigns(name, file_path, file_text, file_hash, "
+                                 "created_at, updated_at) VALUES (?, ?, ?, ?, ?, ?)");
+        ins.bind(1, name).bind(2, file_path).bind(3, text).bind(4, hash).bind(5, now).bind(6, now).run();
+        id = m_db->lastInsertRowid();
+    }
+    tx.commit();
+    return id;
+}
+
+std::int64_t ResultStore::addTask(std::int64_t campaign_id, const TaskSpec& spec) {
+    sql::Transaction tx(*m_db);
+    const SimulationConfig& c = spec.config;
+    auto ins = m_db->prepare(
+        "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, production_strain, "
+        "nu, gamma, seed, status, cost, run_file, created_at) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'pending', ?, ?, ?) ON CONFLICT(key) DO NOTHING");
+    ins.bind(1, spec.key).bind(2, spec.hash).bind(3, std::string(lawName(c.law)));
+    ins.bind(4, static_cast<std::int64_t>(c.n)).bind(5, c.eta).bind(6, effectiveTimeStep(c));
+    ins.bind(7, c.skin).bind(8, c.equilibrate_strain).bind(9, c.production_strain);
+    ins.bind(10, c.nu).bind(11, c.shear_rate).bind(12, static_cast<std::int64_t>(c.seed));
+    ins.bind(13, spec.cost).bind(14, spec.run_file).bind(15, utcNow());
+    ins.run();
+    auto find = m_db->prepare("SELECT id FROM tasks WHERE key = ?");
+    find.bind(1, spec.key);
+    if (!find.step()) throw Error(ErrorCode::Internal, "task vanished after insert");
+    const std::int64_t id = find.getInt(0);
+    auto link = m_db->prepare("INSERT OR IGNORE INTO campaign_tasks(campaign_id, task_id) VALUES (?, ?)");
+    link.bind(1, campaign_id).bind(2, id).run();
+    tx.commit();
+    return id;
+}
+
+std::vector<TaskRow> ResultStore::campaignTasks(std::int64_t campaign_id) {
+    auto st = m_db->prepare(
+        "SELECT t.id, t.key, t.hash, t.law, t.n, t.eta, t.dt, t.skin, t.equilibrate_strain, "
+        "t.production_strain, t.nu, t.gamma, t.seed, t.status, t.attempts, t.error, t.cost, "
+        "t.run_file, t.wall_s FROM tasks t JOIN campaign_tasks ct ON ct.task_id = t.id "
+        "WHERE ct.campaign_id = ? ORDER BY t.id");
+    st.bind(1, campaign_id);
+    std::vector<TaskRow> rows;
+    while (st.step()) {
+        TaskRow r;
+        r.id = st.getInt(0);
+        r.spec.key = st.getText(1);
+        r.spec.hash = st.getText(2);
+        SimulationConfig& c = r.spec.config;
+        c.law = parseLaw(st.getText(3));
+        c.n = static_cast<std::size_t>(st.getInt(4));
+        c.eta = st.getDouble(5);
+        c.dt = st.getDouble(6);
+        c.skin = st.getDouble(7);
+        c.equilibrate_strain = st.getDouble(8);
+        c.production_strain = st.getDouble(9);
+        c.nu = st.getDouble(10);
+        c.shear_rate = st.getDouble(11);
+        c.seed = static_cast<std::uint64_t>(st.getInt(12));
+        r.status = parseStatus(st.getText(13));
+        r.attempts = static_cast<int>(st.getInt(14));
+        r.error = st.getText(15);
+        r.spec.cost = st.getDouble(16);
+        r.spec.run_file = st.getText(17);
+        if (!st.isNull(18)) r.wall_s = st.getDouble(18);
+        rows.push_back(std::move(r));
+    }
+    return rows;
+}
+
+std::vector<StoredCampaign> ResultStore::campaigns() {
+    auto st = m_db->prepare("SELECT id, name, file_path, file_text, file_hash FROM campaigns ORDER BY id");
+    std::vector<StoredCampaign> out;
+    while (st.step())
+        out.push_back({st.getInt(0), st.getText(1), st.getText(2), st.getText(3), st.getText(4)});
+    return out;
+}
+
+std::vector<CampaignStatus> ResultStore::status() {
+    auto st = m_db->prepare(
+        "SELECT c.name, "
+        "sum(t.status = 'pending'), sum(t.status = 'running'), sum(t.status = 'done'), "
+        "sum(t.status = 'failed'), total(CASE WHEN t.status != 'done' THEN t.cost END), "
+        "total(CASE WHEN t.status = 'done' THEN t.cost END), "
+        "total(CASE WHEN t.status = 'done' THEN t.wall_s END) "
+        "FROM campaigns c LEFT JOIN campaign_tasks ct ON ct.campaign_id = c.id "
+        "LEFT JOIN tasks t ON t.id = ct.task_id GROUP BY c.id ORDER BY c.id");
+    std::vector<CampaignStatus> out;
+    while (st.step()) {
+        CampaignStatus s;
+        s.name = st.getText(0);
+        s.pending = st.getInt(1), s.running = st.getInt(2), s.done = st.getInt(3), s.failed = st.getInt(4);
+        s.remaining_cost = st.getDouble(5), s.done_cost = st.getDouble(6), s.done_wall_s = st.getDouble(7);
+        out.push_back(s);
+    }
+    return out;
+}
+
+int ResultStore::resetInterrupted() {
+    sql::Transaction tx(*m_db);
+    m_db->exec("UPDATE tasks SET status = 'pending' WHERE status = 'running'");
+    const int n = m_db->changes();
+    tx.commit();
+    return n;
+}
+
+int ResultStore::retryFailed(std::int64_t campaign_id, int max_attempts) {
+    sql::Transaction tx(*m_db);
+    auto st = m_db->prepare(
+        "UPDATE tasks SET status = 'pending' WHERE status = 'failed' AND "
+        "(SELECT count(*) FROM task_errors e WHERE e.task_id = tasks.id) < ? AND id IN "
+        "(SELECT task_id FROM campaign_tasks WHERE campaign_id = ?)");
+    st.bind(1, max_attempts).bind(2, campaign_id).run();
+    const int n = m_db->changes();
+    tx.commit();
+    return n;
+}
+
+void ResultStore::markRunning(std::int64_t task, const std::string& host, const std::string& code_version) {
+    sql::Transaction tx(*m_db);
+    auto st = m_db->prepare("UPDATE tasks SET status = 'running', attempts = attempts + 1, "
+                            "started_at = ?, host = ?, code_version = ? WHERE id = ?");
+    st.bind(1, utcNow()).bind(2, host).bind(3, code_version).bind(4, task).run();
+    tx.commit();
+}
+
+void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double wall_s) {
+    double gamma = 0.0;
+    {
+        auto g = m_db->prepare("SELECT gamma FROM tasks WHERE id = ?");
+        g.bind(1, task);
+        if (!g.step()) throw Error(ErrorCode::Internal, "markDone: no task " + std::to_string(task));
+        gamma = g.getDouble(0);
+    }
+    std::string cols = "task_id", marks = "?";
+    for (auto name : kObservableNames) {
+        const std::string n(name);
+        cols += ", " + n + ", " + n + "_err, " + n + "_neff";
+        marks += ", ?, ?, ?";
+    }
+    cols += ", strain, steps, samples, errors_converged, inertial_number, inertial_number_err, "
+            "friction, friction_err, particle_steps_per_s, recorded_at";
+    marks += ", ?, ?, ?, ?, ?, ?, ?, ?, ?, ?";
+    sql::Transaction tx(*m_db);
+    auto st = m_db->prepare("INSERT OR REPLACE INTO task_results(" + cols + ") VALUES (" + marks + ")");
+    int k = 1;
+    st.bind(k++, task);
+    bool converged = true;
+    auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+    for (const Estimate& e : r.estimates) {
+        st.bind(k++, e.mean);
+        st.bind(k++, finite(e.error));
+        st.bind(k++, e.effective_samples);
+        converged = converged && e.converged;
+    }
+    const Estimate& sig = r[kSigma];
+    const Estimate& pi = r[kPi];
+    // I = Gamma / sqrt(Pi) and mu = Sigma / Pi; errors propagated to first order, treating the
+    // errors of Sigma and Pi as independent (their positive correlation makes mu's a bound).
+    std::optional<double> inertial, inertial_err, friction, friction_err;
+    if (pi.mean > 0.0) {
+        inertial = gamma / std::sqrt(pi.mean);
+        inertial_err = finite(*inertial * 0.5 * pi.error / pi.mean);
+        friction = sig.mean / pi.mean;
+        friction_err = finite(std::abs(*friction) *
+                              std::hypot(sig.error / sig.mean, pi.error / pi.mean));
+    }
+    st.bind(k++, r.strain);
+    st.bind(k++, static_cast<std::int64_t>(r.steps));
+    st.bind(k++, static_cast<std::int64_t>(sig.samples));
+    st.bind(k++, converged ? 1 : 0);
+    for (const auto& v : {inertial, inertial_err, friction, friction_err}) st.bind(k++, v);
+    st.bind(k++, r.particle_steps_per_s);
+    st.bind(k++, utcNow());
+    st.run();
+    auto up = m_db->prepare("UPDATE tasks SET status = 'done', error = NULL, finished_at = ?, "
+                            "wall_s = ? WHERE id = ?");
+    up.bind(1, utcNow()).bind(2, wall_s).bind(3, task).run();
+    tx.commit();
+}
+
+void ResultStore::markFailed(std::int64_t task, const std::string& error) {
+    sql::Transaction tx(*m_db);
+    auto up = m_db->prepare("UPDATE tasks SET status = 'failed', error = ?, finished_at = ? WHERE id = ?");
+    up.bind(1, error).bind(2, utcNow()).bind(3, task).run();
+    auto log = m_db->prepare("INSERT INTO task_errors(task_id, attempt, error, at) "
+                             "SELECT id, attempts, ?, ? FROM tasks WHERE id = ?");
+    log.bind(1, error).bind(2, utcNow()).bind(3, task).run();
+    tx.commit();
+}
+
+void ResultStore::markInterrupted(std::int64_t task) {
+    sql::Transaction tx(*m_db);
+    auto up = m_db->prepare("UPDATE tasks SET status = 'pending' WHERE id = ? AND status = 'running'");
+    up.bind(1, task).run();
+    tx.commit();
+}
+
+} // namespace jamsweep

@@ -1,0 +1,94 @@
+#pragma once
+// The campaign database (SQLite, WAL, one writer): campaigns, tasks and their states, results and
+// provenance. docs/schema.md documents the tables. A process opens it for writing (and holds the
+// ProcessLock) or read-only; workers never open it, they hand their results to the writer.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/Simulation.hpp"
+#include "store/Database.hpp"
+#include "store/ProcessLock.hpp"
+
+namespace jamsweep {
+
+inline constexpr std::int64_t kSchemaVersion = 1;
+inline constexpr std::int64_t kApplicationId = 0x4A4D5357; // "JMSW"
+
+enum class TaskStatus { Pending, Running, Done, Failed };
+std::string_view statusName(TaskStatus s);
+TaskStatus parseStatus(std::string_view s);
+
+// What identifies and describes a task; the key and hash come from the sweep layer.
+struct TaskSpec {
+    std::string key, hash;
+    SimulationConfig config; // dt resolved
+    double cost = 0.0;       // expected particle-steps
+    std::string run_file;    // relative to the runs directory
+};
+
+struct TaskRow {
+    std::int64_t id = 0;
+    TaskSpec spec;
+    TaskStatus status = TaskStatus::Pending;
+    int attempts = 0;
+    std::string error;
+    std::optional<double> wall_s;
+};
+
+struct StoredCampaign {
+    std::int64_t id = 0;
+    std::string name, file_path, text, hash;
+};
+
+struct CampaignStatus {
+    std::string name;
+    std::int64_t pending = 0, running = 0, done = 0, failed = 0;
+    double remaining_cost = 0.0; // particle-steps of the tasks not done
+    double done_cost = 0.0, done_wall_s = 0.0;
+};
+
+class ResultStore {
+public:
+    // Opens (creating it if missing) for writing, taking the database's process lock.
+    static ResultStore openForWriting(const std::filesystem::path& path);
+    // Opens an existing database read-only; never changes the file.
+    static ResultStore openForReading(const std::filesystem::path& path);
+
+    std::int64_t upsertCampaign(const std::string& name, const std::string& file_path,
+                                const std::string& text, const std::string& hash);
+    // Inserts the task unless its key is known, and links it to the campaign. Returns its id.
+    std::int64_t addTask(std::int64_t campaign_id, const TaskSpec& spec);
+
+    std::vector<TaskRow> campaignTasks(std::int64_t campaign_id);
+    std::vector<StoredCampaign> campaigns();
+    std::vector<CampaignStatus> status();
+
+    // running -> pending: tasks of a process that died. Only safe under the process lock.
+    int resetInterrupted();
+    // failed -> pending while the task has failed fewer than max_attempts times.
+    int retryFailed(std::int64_t campaign_id, int max_attempts);
+
+    void markRunning(std::int64_t task, const std::string& host, const std::string& code_version);
+    void markDone(std::int64_t task, const SimulationResult& result, double wall_s);
+    void markFailed(std::int64_t task, const std::string& error);
+    void markInterrupted(std::int64_t task);
+
+    sql::Database& database() noexcept { return *m_db; }
+    const std::filesystem::path& path() const noexcept { return m_path; }
+    // <db stem>.runs/ beside the database: the HDF5 run files.
+    std::filesystem::path runsDirectory() const;
+
+private:
+    ResultStore() = default;
+    void checkSchema(bool may_create);
+
+    std::filesystem::path m_path;
+    std::unique_ptr<ProcessLock> m_lock;
+    std::unique_ptr<sql::Database> m_db;
+};
+
+} // namespace jamsweep

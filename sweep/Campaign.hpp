@@ -1,0 +1,38 @@
+#pragma once
+// A campaign file: one contact model and run length, a grid of (nu, gamma) points and a list of
+// seeds. campaigns/reference.toml documents every key. Parsing refuses a bad file as a whole, with
+// one line naming the key, so that nothing of a half-valid campaign is ever run.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/SimulationConfig.hpp"
+
+namespace jamsweep {
+
+struct Campaign {
+    std::string name;
+    std::string description;
+    std::filesystem::path path; // the file (empty when parsed from text)
+    std::string text;           // the file's exact text, stored in the DB
+    // law, n, eta, dt (empty means the engine's default), equilibrate_strain, production_strain
+    // and skin are filled; nu, shear_rate and seed are left at their defaults (expandTasks sets
+    // them).
+    SimulationConfig model_run;
+    std::vector<std::uint64_t> seeds;
+    double checkpoint_interval_s = 60;
+    int max_attempts = 3; // attempts per task, the first one included
+    std::vector<double> nu;
+    std::vector<double> gamma;
+};
+
+// Throws Error(InvalidInput) with one line "<source_name>:<line>: <key>: <what is wrong>".
+Campaign parseCampaign(std::string_view text, const std::string& source_name);
+// Reads and parses the file; a missing or unreadable file is an InvalidInput error naming it.
+Campaign loadCampaign(const std::filesystem::path& path);
+// One config per (nu, gamma, seed), nu-major, then gamma, then seed; each passes validate().
+std::vector<SimulationConfig> expandTasks(const Campaign& c);
+
+} // namespace jamsweep

@@ -1,0 +1,28 @@
+#pragma once
+// A campaign against its database: registers the campaign and its tasks (a task already known
+// from another campaign is shared, not duplicated), returns the tasks of an interrupted process to
+// pending, retries failed ones up to the limit, and runs what is open.
+#include <atomic>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "store/ResultStore.hpp"
+#include "sweep/Campaign.hpp"
+#include "sweep/Scheduler.hpp"
+
+namespace jamsweep {
+
+// <campaign name>.sqlite next to the campaign file.
+std::filesystem::path defaultDatabasePath(const Campaign& c);
+
+struct PreparedCampaign {
+    std::int64_t campaign_id = 0;
+    std::vector<TaskRow> open;     // pending after the resets, to run now
+    std::size_t total = 0, done = 0, failed = 0, interrupted_reset = 0, retried = 0;
+};
+
+PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign);
+std::vector<TaskSpec> campaignTaskSpecs(const Campaign& campaign);
+
+} // namespace jamsweep

@@ -1,0 +1,112 @@
+#include "sweep/Progress.hpp"
+
+#include <cmath>
+
+#include "sweep/TaskRunner.hpp"
+
+namespace jamsweep {
+
+std::string formatDuration(double s) {
+    if (!std::isfinite(s) || s < 0) return "?";
+    char buf[32];
+    const long t = std::lround(s);
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+    else if (t >= 60)
+        std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%lds", t);
+    return buf;
+}
+
+std::string Progress::describe(std::size_t i) const {
+    const SimulationConfig& c = (*m_tasks)[i].spec.config;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s nu=%.6g Gamma=%.3g seed=%llu", std::string(lawName(c.law)).c_str(),
+                  c.nu, c.shear_rate, static_cast<unsigned long long>(c.seed));
+    return buf;
+}
+
+void Progress::clearLine() {
+    if (m_live) std::fprintf(m_out, "\r\033[K");
+}
+
+void Progress::begin(const std::vector<TaskRow>& tasks, int threads) {
+    m_tasks = &tasks;
+    m_threads = threads;
+    m_state.assign(tasks.size(), 0);
+    m_total_cost = 0.0;
+    for (const TaskRow& t : tasks) m_total_cost += t.spec.cost;
+    m_start = m_last_draw = std::chrono::steady_clock::now();
+    std::fprintf(m_out, "jamsweep: %zu tasks to run on %d threads\n", tasks.size(), threads);
+    std::fflush(m_out);
+}
+
+void Progress::started(std::size_t i) {
+    m_state[i] = 1;
+    ++m_running;
+    if (!m_live) {
+        std::fprintf(m_out, "start  %s\n", describe(i).c_str());
+        std::fflush(m_out);
+    }
+}
+
+void Progress::finished(std::size_t i, const TaskOutcome& o) {
+    --m_running;
+    clearLine();
+    switch (o.kind) {
+    case TaskOutcome::Kind::Done:
+        m_state[i] = 2, ++m_done, m_done_cost += (*m_tasks)[i].spec.cost;
+        std::fprintf(m_out, "done   %s: Sigma=%.5g±%.2g Pi=%.5g±%.2g (%s%s)\n", describe(i).c_str(),
+                     o.result[kSigma].mean, o.result[kSigma].error, o.result[kPi].mean,
+                     o.result[kPi].error, formatDuration(o.wall_s).c_str(),
+                     o.resumed ? ", resumed from a checkpoint" : "");
+        break;
+    case TaskOutcome::Kind::Failed:
+        m_state[i] = 3, ++m_failed;
+        std::fprintf(m_out, "FAILED %s: %s\n", describe(i).c_str(), o.error.c_str());
+        break;
+    case TaskOutcome::Kind::Interrupted:
+        m_state[i] = 4, ++m_interrupted;
+        std::fprintf(m_out, "saved  %s: checkpointed\n", describe(i).c_str());
+        break;
+    }
+    std::fflush(m_out);
+}
+
+void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
+    if (!m_live) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - m_last_draw < std::chrono::milliseconds(250)) return;
+    m_last_draw = now;
+    double running_cost = 0.0;
+    std::string strains;
+    int shown = 0;
+    for (std::size_t i = 0; i < m_state.size(); ++i) {
+        if (m_state[i] != 1) continue;
+        const SimulationConfig& c = (*m_tasks)[i].spec.config;
+        const double total = c.equilibrate_strain + c.production_strain;
+        const double done = strain_done[i].load();
+        running_cost += (*m_tasks)[i].spec.cost * std::min(1.0, done / total);
+        if (shown++ < 4) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, " %.2f/%.3g", done, total);
+            strains += buf;
+        }
+    }
+    const double elapsed = std::chrono::duration<double>(now - m_start).count();
+    const double finished_cost = m_done_cost + running_cost;
+    const double eta = finished_cost > 0 ? elapsed * (m_total_cost - finished_cost) / finished_cost : NAN;
+    std::fprintf(m_out, "\r\033[K[%d/%zu done, %d running, %d failed] strain%s  ETA %s", m_done,
+                 m_state.size(), m_running, m_failed, strains.c_str(), formatDuration(eta).c_str());
+    std::fflush(m_out);
+}
+
+void Progress::end(double wall_s) {
+    clearLine();
+    std::fprintf(m_out, "jamsweep: %d done, %d failed, %d interrupted in %s\n", m_done, m_failed,
+                 m_interrupted, formatDuration(wall_s).c_str());
+    std::fflush(m_out);
+}
+
+} // namespace jamsweep

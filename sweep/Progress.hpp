@@ -1,0 +1,43 @@
+#pragma once
+// Progress of a sweep: on a terminal a live status line (tasks done/running/failed, the strain of
+// the running tasks, the ETA); otherwise one plain log line per event.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "store/ResultStore.hpp"
+
+namespace jamsweep {
+
+struct TaskOutcome;
+
+class Progress {
+public:
+    // live: redraw one line with '\r'; otherwise print log lines.
+    Progress(std::FILE* out, bool live) : m_out(out), m_live(live) {}
+
+    void begin(const std::vector<TaskRow>& tasks, int threads);
+    void started(std::size_t index);
+    void finished(std::size_t index, const TaskOutcome& outcome);
+    void tick(const std::vector<std::atomic<double>>& strain_done);
+    void end(double wall_s);
+
+private:
+    std::string describe(std::size_t index) const;
+    void clearLine();
+
+    std::FILE* m_out;
+    bool m_live;
+    const std::vector<TaskRow>* m_tasks = nullptr;
+    std::vector<int> m_state; // 0 waiting, 1 running, 2 done, 3 failed, 4 interrupted
+    int m_threads = 1;
+    int m_done = 0, m_failed = 0, m_running = 0, m_interrupted = 0;
+    double m_total_cost = 0.0, m_done_cost = 0.0;
+    std::chrono::steady_clock::time_point m_start, m_last_draw;
+};
+
+std::string formatDuration(double seconds);
+
+} // namespace jamsweep

@@ -1,0 +1,35 @@
+#pragma once
+// Runs a campaign's open tasks concurrently with oneTBB, longest expected first, so that the sweep
+// does not end on one lone long task. Workers only compute and write their own run files; the
+// calling thread is the single writer of the database and drives the progress display.
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "store/ResultStore.hpp"
+#include "sweep/Progress.hpp"
+
+namespace jamsweep {
+
+struct SweepOptions {
+    int threads = 0; // 0: all hardware threads
+    double checkpoint_interval_s = 60.0;
+    std::string host = "unknown", code_version = "unknown";
+    const std::atomic<bool>* stop = nullptr; // set from the CLI's signal handler
+    Progress* progress = nullptr;
+};
+
+struct SweepReport {
+    int done = 0, failed = 0, interrupted = 0, resumed = 0;
+    int threads = 1;
+    double wall_s = 0.0;
+    double busy_s = 0.0; // summed task time: busy core-seconds
+    double efficiency() const {
+        return wall_s > 0.0 ? busy_s / (threads * wall_s) : 0.0;
+    }
+};
+
+SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& options);
+
+} // namespace jamsweep

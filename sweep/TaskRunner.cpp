@@ -1,0 +1,109 @@
+#include "sweep/TaskRunner.hpp"
+
+#include <chrono>
+#include <memory>
+#include <system_error>
+
+#include "engine/Error.hpp"
+
+namespace jamsweep {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// Steps per chunk: about a tenth of a second of work, so a stop request is seen quickly.
+std::uint64_t chunkSteps(const SimulationConfig& c) {
+    return std::max<std::uint64_t>(1, 2'000'000 / std::max<std::size_t>(c.n, 1));
+}
+
+} // namespace
+
+RunParameters runParameters(const TaskSpec& spec, const std::string& code_version) {
+    const SimulationConfig& c = spec.config;
+    RunParameters p;
+    p.set("task_key", spec.key);
+    p.set("task_hash", spec.hash);
+    p.set("law", std::string(lawName(c.law)));
+    p.set("n", static_cast<std::int64_t>(c.n));
+    p.set("eta", c.eta);
+    p.set("dt", effectiveTimeStep(c));
+    p.set("skin", c.skin);
+    p.set("nu", c.nu);
+    p.set("gamma", c.shear_rate);
+    p.set("seed", static_cast<std::int64_t>(c.seed));
+    p.set("equilibrate_strain", c.equilibrate_strain);
+    p.set("production_strain", c.production_strain);
+    p.set("sample_interval", static_cast<std::int64_t>(sampleInterval(c)));
+    p.set("code_version", code_version);
+    return p;
+}
+
+TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
+                    const TaskRunOptions& options) {
+    const auto t0 = Clock::now();
+    TaskOutcome out;
+    const RunParameters params = runParameters(spec, options.code_version);
+    try {
+        std::unique_ptr<Simulation> sim;
+        TimeSeries series;
+        std::error_code ec;
+        if (std::filesystem::exists(run_file, ec)) {
+            // A run file from an interrupted run: continue from its checkpoint if it is this task's.
+            try {
+                RunFileContents contents = RunFile::read(run_file);
+                const AttributeValue* key = contents.parameters.find("task_key");
+                if (contents.checkpoint && key && std::get_if<std::string>(key) &&
+                    *std::get_if<std::string>(key) == spec.key) {
+                    sim = std::make_unique<Simulation>(spec.config, *contents.checkpoint);
+                    series = std::move(contents.series);
+                    out.resumed = true;
+                    out.resumed_step = sim->step();
+                }
+            } catch (const Error&) {
+                sim.reset(); // unreadable: start again, the file is replaced atomically below
+            }
+        }
+        if (!sim) sim = std::make_unique<Simulation>(spec.config);
+        const SampleSink sink = [&series](const Sample& s, Phase) { series.append(s); };
+        const double total_strain = spec.config.equilibrate_strain + spec.config.production_strain;
+        const std::uint64_t chunk = chunkSteps(spec.config);
+        auto last_checkpoint = Clock::now();
+        while (!sim->finished()) {
+            if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+                const SimulationSnapshot snap = sim->snapshot();
+                RunFile::write(run_file, params, series, &snap);
+                out.kind = TaskOutcome::Kind::Interrupted;
+                out.wall_s = seconds(Clock::now() - t0);
+                return out;
+            }
+            sim->advance(chunk, sink);
+            if (options.progress)
+                options.progress(sim->box().shearRate() * sim->timeStep() * sim->step(), total_strain);
+            if (seconds(Clock::now() - last_checkpoint) >= options.checkpoint_interval_s &&
+                !sim->finished()) {
+                const SimulationSnapshot snap = sim->snapshot();
+                RunFile::write(run_file, params, series, &snap);
+                last_checkpoint = Clock::now();
+            }
+        }
+        // The final file keeps the end state as its checkpoint: if the process dies before the
+        // database records the result, the rerun finds the task finished and only records it.
+        const SimulationSnapshot snap = sim->snapshot();
+        RunFile::write(run_file, params, series, &snap);
+        out.result = sim->result();
+        out.kind = TaskOutcome::Kind::Done;
+    } catch (const Error& e) {
+        out.kind = TaskOutcome::Kind::Failed;
+        out.error = e.what();
+    } catch (const std::exception& e) {
+        out.kind = TaskOutcome::Kind::Failed;
+        out.error = std::string("internal error: ") + e.what();
+    }
+    out.wall_s = seconds(Clock::now() - t0);
+    return out;
+}
+
+} // namespace jamsweep

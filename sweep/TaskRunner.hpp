@@ -1,0 +1,38 @@
+#pragma once
+// Runs one task to completion, or until asked to stop, with checkpoints in its HDF5 run file. It
+// touches no database: the caller records the outcome (the scheduler's writer thread here, rank 0
+// of an MPI farm later).
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "engine/Simulation.hpp"
+#include "store/ResultStore.hpp"
+#include "store/RunFile.hpp"
+
+namespace jamsweep {
+
+struct TaskOutcome {
+    enum class Kind { Done, Failed, Interrupted } kind = Kind::Failed;
+    SimulationResult result;
+    std::string error;
+    double wall_s = 0.0;       // time spent in this process
+    bool resumed = false;      // continued from a checkpoint
+    std::uint64_t resumed_step = 0;
+};
+
+struct TaskRunOptions {
+    double checkpoint_interval_s = 60.0;
+    std::string code_version = "unknown";
+    const std::atomic<bool>* stop = nullptr;
+    // Called between chunks with the strain done and the total strain.
+    std::function<void(double, double)> progress;
+};
+
+RunParameters runParameters(const TaskSpec& spec, const std::string& code_version);
+
+TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
+                    const TaskRunOptions& options);
+
+} // namespace jamsweep

@@ -1,0 +1,188 @@
+// End to end, as a user meets it: kill -9 or SIGTERM a campaign mid-run, rerun it, and get bit for
+// bit the results of an uninterrupted run, with no row lost or doubled. Runs the real binary.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+#include <vector>
+
+#include "store/ResultStore.hpp"
+
+extern char** environ;
+
+using namespace jamsweep;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+// Six tasks of about half a second each on one core.
+const char* kCampaign = R"toml(
+[campaign]
+name = "resume-test"
+[model]
+n = 500
+[run]
+equilibrate_strain = 0.5
+production_strain = 1.5
+seeds = [1, 2]
+checkpoint_interval_s = 0.1
+[grid]
+nu = [0.63, 0.65]
+gamma = [1e-2, 5e-3, 3e-3]
+)toml";
+
+fs::path makeCampaign(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("jamsweep-resume-" + name + "-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "c.toml") << kCampaign;
+    return dir;
+}
+
+pid_t spawnJamsweep(const std::vector<std::string>& args, const fs::path& log) {
+    std::vector<std::string> all = {JAMSWEEP_BINARY};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid = -1;
+    posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    return pid;
+}
+
+int waitExit(pid_t pid) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) return WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+    return -1;
+}
+
+int runToEnd(const fs::path& dir) {
+    return waitExit(spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt"));
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+struct Row {
+    std::vector<double> values;
+};
+
+// Every numeric result of every task, keyed by task key.
+std::map<std::string, std::vector<double>> results(const fs::path& db) {
+    ResultStore store = ResultStore::openForReading(db);
+    auto check = store.database().prepare("PRAGMA integrity_check");
+    EXPECT_TRUE(check.step());
+    EXPECT_EQ(check.getText(0), "ok");
+    auto st = store.database().prepare(
+        "SELECT t.key, r.* FROM task_results r JOIN tasks t ON t.id = r.task_id");
+    std::map<std::string, std::vector<double>> out;
+    while (st.step()) {
+        std::vector<double> v;
+        for (int i = 1; i < st.columnCount(); ++i) {
+            const std::string name = st.columnName(i);
+            if (name == "recorded_at" || name == "particle_steps_per_s") continue; // clocks
+            v.push_back(st.getDouble(i));
+        }
+        EXPECT_TRUE(out.emplace(st.getText(0), v).second) << "duplicated row " << st.getText(0);
+    }
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks"), 12);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks WHERE status != 'done'"), 0);
+    return out;
+}
+
+void expectBitwiseEqual(const std::map<std::string, std::vector<double>>& a,
+                        const std::map<std::string, std::vector<double>>& b) {
+    ASSERT_EQ(a.size(), 12u);
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [key, va] : a) {
+        ASSERT_TRUE(b.count(key)) << key;
+        const auto& vb = b.at(key);
+        ASSERT_EQ(va.size(), vb.size());
+        EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)), 0) << key;
+    }
+}
+
+const std::map<std::string, std::vector<double>>& reference() {
+    static const auto ref = [] {
+        const fs::path dir = makeCampaign("reference");
+        EXPECT_EQ(runToEnd(dir), 0) << slurp(dir / "log.txt");
+        return results(dir / "resume-test.sqlite");
+    }();
+    return ref;
+}
+
+} // namespace
+
+TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
+    const auto& ref = reference();
+    const fs::path dir = makeCampaign("kill");
+    int kills = 0;
+    for (auto delay : {300ms, 900ms, 1700ms}) {
+        const pid_t pid = spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt");
+        std::this_thread::sleep_for(delay);
+        if (kill(pid, SIGKILL) == 0) ++kills;
+        waitExit(pid);
+    }
+    EXPECT_GE(kills, 2);
+    const std::string log_before = slurp(dir / "log.txt");
+    ASSERT_EQ(runToEnd(dir), 0) << slurp(dir / "log.txt");
+    const std::string log = slurp(dir / "log.txt");
+    EXPECT_NE(log.substr(log_before.size()).find("resumed"), std::string::npos)
+        << "at least one task must continue from a checkpoint:\n" << log;
+    expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
+    // a rerun of a finished campaign runs nothing
+    EXPECT_EQ(runToEnd(dir), 0);
+    expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
+}
+
+TEST(Resume, SigtermCheckpointsQuicklyAndSaysHowToResume) {
+    const auto& ref = reference();
+    const fs::path dir = makeCampaign("term");
+    const pid_t pid = spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt");
+    std::this_thread::sleep_for(800ms);
+    const auto t0 = std::chrono::steady_clock::now();
+    kill(pid, SIGTERM);
+    const int code = waitExit(pid);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(took, 3.0);
+    const std::string log = slurp(dir / "log.txt");
+    if (code != 0) { // it may have finished before the signal on a fast machine
+        EXPECT_EQ(code, 128 + SIGTERM) << log;
+        EXPECT_NE(log.find("jamsweep resume"), std::string::npos) << log;
+    }
+    const pid_t again = spawnJamsweep({"resume", (dir / "resume-test.sqlite").string()}, dir / "log.txt");
+    ASSERT_EQ(waitExit(again), 0) << slurp(dir / "log.txt");
+    expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
+}
+
+TEST(Resume, ASecondProcessOnTheSameDatabaseIsRefused) {
+    const fs::path dir = makeCampaign("two");
+    const pid_t first = spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "1"}, dir / "log1.txt");
+    std::this_thread::sleep_for(400ms);
+    const pid_t second = spawnJamsweep({"run", (dir / "c.toml").string()}, dir / "log2.txt");
+    const int code = waitExit(second);
+    EXPECT_NE(code, 0);
+    EXPECT_NE(slurp(dir / "log2.txt").find("another jamsweep process"), std::string::npos)
+        << slurp(dir / "log2.txt");
+    kill(first, SIGKILL);
+    waitExit(first);
+}

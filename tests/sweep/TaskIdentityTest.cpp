@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include "sweep/TaskIdentity.hpp"
+
+using namespace jamsweep;
+
+TEST(TaskIdentity, KeyIsStableAndCanonical) {
+    SimulationConfig c;
+    c.nu = 0.64;
+    c.shear_rate = 1e-3;
+    c.seed = 2;
+    const TaskIdentity id = taskIdentity(c);
+    // Fixed text: a change here changes every task's identity and must bump kTaskKeySchema.
+    EXPECT_EQ(id.key,
+              "jamsweep-task-v1;law=linear;n=1728;eta=1.00000000000000000e+00;"
+              "dt=5.00000000000000028e-02;skin=2.00000000000000011e-01;"
+              "equilibrate_strain=2.00000000000000000e+00;production_strain=5.00000000000000000e+00;"
+              "sample_interval=10;nu=6.40000000000000013e-01;gamma=1.00000000000000002e-03;seed=2");
+    EXPECT_EQ(id.hash, fnv1aHex(id.key));
+    EXPECT_EQ(id.hash.size(), 16u);
+    // an explicit dt equal to the default is the same task
+    SimulationConfig explicit_dt = c;
+    explicit_dt.dt = 0.05;
+    EXPECT_EQ(taskIdentity(explicit_dt).key, id.key);
+}
+
+TEST(TaskIdentity, EveryParameterChangesTheKey) {
+    SimulationConfig base;
+    const std::string k = taskIdentity(base).key;
+    auto differs = [&](auto edit) {
+        SimulationConfig c = base;
+        edit(c);
+        return taskIdentity(c).key != k && taskIdentity(c).hash != taskIdentity(base).hash;
+    };
+    EXPECT_TRUE(differs([](auto& c) { c.nu = 0.65; }));
+    EXPECT_TRUE(differs([](auto& c) { c.shear_rate = 2e-3; }));
+    EXPECT_TRUE(differs([](auto& c) { c.seed = 9; }));
+    EXPECT_TRUE(differs([](auto& c) { c.law = ContactLawKind::Hertz; }));
+    EXPECT_TRUE(differs([](auto& c) { c.n = 500; }));
+    EXPECT_TRUE(differs([](auto& c) { c.eta = 0.5; }));
+    EXPECT_TRUE(differs([](auto& c) { c.dt = 0.02; }));
+    EXPECT_TRUE(differs([](auto& c) { c.production_strain = 6; }));
+    EXPECT_TRUE(differs([](auto& c) { c.equilibrate_strain = 1; }));
+    EXPECT_TRUE(differs([](auto& c) { c.skin = 0.3; }));
+}
+
+TEST(TaskIdentity, ComputedAndTypedGridValuesAgree) {
+    EXPECT_EQ(canonicalGridValue(0.62 + 0.01), 0.63);
+    EXPECT_NE(0.62 + 0.01, 0.63) << "the case canonicalisation exists for";
+    EXPECT_EQ(canonicalGridValue(std::pow(10.0, -1.5)), canonicalGridValue(0.0316227766017));
+    EXPECT_EQ(fnv1aHex(""), "cbf29ce484222325"); // the FNV-1a offset basis
+    EXPECT_EQ(fnv1aHex("a"), "af63dc4c8601ec8c"); // published test vector
+}
