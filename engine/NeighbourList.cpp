@@ -16,15 +16,21 @@ inline double separationSquared(const ParticleState& s, const LeesEdwardsBox& bo
 
 } // namespace
 
+// Each pair is listed within its own contact distance plus the skin: in the four-size mixture
+// that lists about half as many pairs as one range for all.
+double NeighbourList::pairRange2(const ParticleState& s, std::size_t i, std::size_t j) const {
+    const double r = s.radius[i] + s.radius[j] + m_skin;
+    return r * r;
+}
+
 void NeighbourList::buildBruteForce(const ParticleState& s, const LeesEdwardsBox& box) {
     const std::size_t n = s.size();
-    const double range2 = m_range * m_range;
     m_start.assign(n + 1, 0);
     m_neighbours.clear();
     for (std::size_t i = 0; i < n; ++i) {
         m_start[i] = static_cast<std::uint32_t>(m_neighbours.size());
         for (std::size_t j = i + 1; j < n; ++j)
-            if (separationSquared(s, box, i, j) < range2)
+            if (separationSquared(s, box, i, j) < pairRange2(s, i, j))
                 m_neighbours.push_back(static_cast<std::uint32_t>(j));
     }
     m_start[n] = static_cast<std::uint32_t>(m_neighbours.size());
@@ -96,7 +102,6 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
             }
     for (std::size_t c = 0; c < ncells; ++c) m_stencil_start[c + 1] += m_stencil_start[c];
 
-    const double range2 = m_range * m_range;
     m_start.assign(n + 1, 0);
     m_neighbours.clear();
     for (std::size_t i = 0; i < n; ++i) {
@@ -106,7 +111,8 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
             const std::uint32_t cn = m_stencil[k];
             for (std::uint32_t p = m_cell_start[cn]; p < m_cell_start[cn + 1]; ++p) {
                 const std::uint32_t j = m_cell_particles[p];
-                if (j > i && separationSquared(s, box, i, j) < range2) m_neighbours.push_back(j);
+                if (j > i && separationSquared(s, box, i, j) < pairRange2(s, i, j))
+                    m_neighbours.push_back(j);
             }
         }
     }

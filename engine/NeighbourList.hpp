@@ -1,6 +1,7 @@
 #pragma once
 // Verlet neighbour list built from a cell list that knows the Lees-Edwards image offset.
-// Every pair closer than listRange = 2 r_max + skin at build time is stored once (i < j).
+// Every pair closer than r_i + r_j + skin at build time is stored once (i < j). The cells are at
+// least range() = 2 r_max + skin wide.
 #include <cstdint>
 #include <vector>
 
@@ -45,6 +46,8 @@ public:
     }
 
 private:
+    double pairRange2(const ParticleState& s, std::size_t i, std::size_t j) const;
+
     double m_skin = 0.3;
     double m_range = 1.3;
     std::vector<std::uint32_t> m_start;      // CSR offsets, size N + 1

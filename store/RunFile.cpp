@@ -37,7 +37,8 @@ const AttributeValue* RunParameters::find(std::string_view key) const {
 void TimeSeries::append(const Sample& s) {
     step.push_back(s.step);
     strain.push_back(s.strain);
-    for (int o = 0; o < kObservableCount; ++o) values[o].push_back(s.values[o]);
+    for (int o = 0; o < kObservableCount; ++o)
+        values[o].push_back(s.values[o]);
 }
 
 Sample TimeSeries::sample(std::size_t i) const {
@@ -45,7 +46,8 @@ Sample TimeSeries::sample(std::size_t i) const {
     Sample s;
     s.step = step[i];
     s.strain = strain[i];
-    for (int o = 0; o < kObservableCount; ++o) s.values[o] = values[o][i];
+    for (int o = 0; o < kObservableCount; ++o)
+        s.values[o] = values[o][i];
     return s;
 }
 
@@ -53,7 +55,8 @@ void TimeSeries::truncate(std::size_t n) {
     if (n >= size()) return;
     step.resize(n);
     strain.resize(n);
-    for (auto& v : values) v.resize(n);
+    for (auto& v : values)
+        v.resize(n);
 }
 
 namespace {
@@ -156,10 +159,13 @@ struct Hdf5Type<int> {
     static constexpr H5T_class_t kClass = H5T_INTEGER;
 };
 
-// Variable-length UTF-8: any length, the empty string included, and read as str by h5py.
-Handle stringType() {
+// Fixed-length, NUL-terminated UTF-8 holding exactly `size` bytes. Written strings are fixed
+// length because they are then stored in the checksummed object header; variable-length ones
+// live in the global heap, which has no checksum.
+Handle fixedStringType(std::size_t size) {
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create the string type");
-    succeed(H5Tset_size(type.id(), H5T_VARIABLE), "cannot create the string type");
+    succeed(H5Tset_size(type.id(), size + 1), "cannot create the string type");
+    succeed(H5Tset_strpad(type.id(), H5T_STR_NULLTERM), "cannot create the string type");
     succeed(H5Tset_cset(type.id(), H5T_CSET_UTF8), "cannot create the string type");
     return type;
 }
@@ -172,6 +178,7 @@ struct LevelRecord {
     std::uint8_t has_pending;
     double pending;
 };
+constexpr std::size_t kLevelFileSize = 33; // 8 + 8 + 8 + 1 + 8, packed
 constexpr std::array<const char*, 5> kLevelMembers = {"count", "mean", "m2", "has_pending",
                                                       "pending"};
 
@@ -189,7 +196,7 @@ Handle levelMemoryType() {
 
 // Packed and little-endian, so the file does not depend on the writer's struct padding.
 Handle levelFileType() {
-    Handle t(H5Tcreate(H5T_COMPOUND, 33), H5Tclose, "cannot create level type");
+    Handle t(H5Tcreate(H5T_COMPOUND, kLevelFileSize), H5Tclose, "cannot create level type");
     const std::string what = "cannot create level type";
     succeed(H5Tinsert(t.id(), "count", 0, H5T_STD_U64LE), what);
     succeed(H5Tinsert(t.id(), "mean", 8, H5T_IEEE_F64LE), what);
@@ -200,8 +207,11 @@ Handle levelFileType() {
 }
 
 // The checkpoint's members, listed once so that writing and reading cannot drift apart.
+template <class Owner, class T>
+using Field = std::pair<const char*, T Owner::*>;
 using DoubleArray = std::vector<double>;
-constexpr std::array<std::pair<const char*, DoubleArray ParticleState::*>, 10> kParticleArrays = {{
+using IndexArray = std::vector<std::uint32_t>;
+constexpr std::array<Field<ParticleState, DoubleArray>, 10> kParticleArrays = {{
     {"x", &ParticleState::x},
     {"y", &ParticleState::y},
     {"z", &ParticleState::z},
@@ -213,17 +223,16 @@ constexpr std::array<std::pair<const char*, DoubleArray ParticleState::*>, 10> k
     {"fz", &ParticleState::fz},
     {"radius", &ParticleState::radius},
 }};
-constexpr std::array<std::pair<const char*, DoubleArray SimulationSnapshot::*>, 3> kDispArrays = {{
+constexpr std::array<Field<SimulationSnapshot, DoubleArray>, 3> kDispArrays = {{
     {"disp_x", &SimulationSnapshot::disp_x},
     {"disp_y", &SimulationSnapshot::disp_y},
     {"disp_z", &SimulationSnapshot::disp_z},
 }};
-constexpr std::array<std::pair<const char*, std::vector<std::uint32_t> SimulationSnapshot::*>, 2>
-    kListArrays = {{
-        {"list_start", &SimulationSnapshot::list_start},
-        {"list_neighbours", &SimulationSnapshot::list_neighbours},
-    }};
-constexpr std::array<std::pair<const char*, double SimulationSnapshot::*>, 7> kDoubleScalars = {{
+constexpr std::array<Field<SimulationSnapshot, IndexArray>, 2> kListArrays = {{
+    {"list_start", &SimulationSnapshot::list_start},
+    {"list_neighbours", &SimulationSnapshot::list_neighbours},
+}};
+constexpr std::array<Field<SimulationSnapshot, double>, 7> kDoubleScalars = {{
     {"lx", &SimulationSnapshot::lx},
     {"ly", &SimulationSnapshot::ly},
     {"lz", &SimulationSnapshot::lz},
@@ -232,20 +241,29 @@ constexpr std::array<std::pair<const char*, double SimulationSnapshot::*>, 7> kD
     {"preparation_s", &SimulationSnapshot::preparation_s},
     {"stepping_s", &SimulationSnapshot::stepping_s},
 }};
-constexpr std::array<std::pair<const char*, std::uint64_t SimulationSnapshot::*>, 2>
-    kCountScalars = {{
-        {"step", &SimulationSnapshot::step},
-        {"list_builds", &SimulationSnapshot::list_builds},
-    }};
-constexpr std::array<std::pair<const char*, double RelaxationReport::*>, 2> kPreparationDoubles = {{
+constexpr std::array<Field<SimulationSnapshot, std::uint64_t>, 2> kCountScalars = {{
+    {"step", &SimulationSnapshot::step},
+    {"list_builds", &SimulationSnapshot::list_builds},
+}};
+constexpr std::array<Field<RelaxationReport, double>, 2> kPreparationDoubles = {{
     {"preparation_max_force", &RelaxationReport::max_force},
     {"preparation_max_overlap", &RelaxationReport::max_overlap},
 }};
 constexpr const char* kPreparationIterations = "preparation_iterations";
 
+// A member added to the snapshot (or the report or a level) must be added to the tables above,
+// to the level record and to docs/runfile.md; these catch the change at compile time.
+static_assert(sizeof(ParticleState) == 10 * sizeof(DoubleArray));
+static_assert(sizeof(RelaxationReport) == 8 + 2 * sizeof(double)); // the int is padded to 8
+static_assert(sizeof(BlockingAccumulator::Level) == 5 * sizeof(double));
+static_assert(sizeof(SimulationSnapshot) ==
+              sizeof(ParticleState) + 3 * sizeof(DoubleArray) + 2 * sizeof(IndexArray) +
+                  kDoubleScalars.size() * sizeof(double) + kCountScalars.size() * 8 +
+                  sizeof(SimulationSnapshot::stats) + sizeof(RelaxationReport));
+
 constexpr const char* kLayoutAttribute = "jamsweep_run_file";
 constexpr const char* kCreator = "jamsweep";
-constexpr hsize_t kChunk = 4096; // samples per chunk of a compressed time series
+constexpr hsize_t kChunk = 16384; // elements per chunk: 128 KiB of doubles
 
 // ---------------------------------------------------------------------------------------- write
 
@@ -267,60 +285,63 @@ void writeAttribute(hid_t obj, const char* name, const T& value, const std::stri
 void writeStringAttribute(hid_t obj, const char* name, const std::string& value,
                           const std::string& where) {
     const std::string what = "cannot write attribute " + where + "@" + name;
-    Handle type = stringType();
+    Handle type = fixedStringType(value.size());
     Handle space(H5Screate(H5S_SCALAR), H5Sclose, what);
     Handle attr(H5Acreate2(obj, name, type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
                 what);
-    const char* text = value.c_str();
-    succeed(H5Awrite(attr.id(), type.id(), &text), what);
+    succeed(H5Awrite(attr.id(), type.id(), value.c_str()), what);
 }
 
 bool deflateAvailable() {
     return H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0 && H5Zfilter_avail(H5Z_FILTER_SHUFFLE) > 0;
 }
 
-// A 1-D dataset; an empty vector gives a 0-length dataset. Compression (shuffle + deflate, both
-// lossless) is for the time series, whose neighbouring samples are alike.
-template <class T>
-void writeDataset(hid_t loc, const std::string& name, const std::vector<T>& data,
-                  const std::string& where, bool compress = false) {
-    const std::string what = "cannot write dataset " + where;
-    const hsize_t dims[1] = {static_cast<hsize_t>(data.size())};
-    Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, what);
+// Every non-empty dataset is chunked with a Fletcher-32 checksum, so that damaged data is refused
+// on reading rather than resumed from (HDF5 checksums only the metadata by itself). The time
+// series are also shuffled and deflated, both lossless: neighbouring samples are alike.
+Handle datasetCreation(hsize_t n, bool compress, const std::string& what) {
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, what);
-    if (compress && !data.empty() && deflateAvailable()) {
-        const hsize_t chunk[1] = {std::min<hsize_t>(dims[0], kChunk)};
-        succeed(H5Pset_chunk(dcpl.id(), 1, chunk), what);
+    if (n == 0) return dcpl; // a 0-length dataset stays contiguous: chunks cannot be empty
+    const hsize_t chunk[1] = {std::min(n, kChunk)};
+    succeed(H5Pset_chunk(dcpl.id(), 1, chunk), what);
+    if (compress && deflateAvailable()) {
         succeed(H5Pset_shuffle(dcpl.id()), what);
         succeed(H5Pset_deflate(dcpl.id(), 4), what);
     }
-    Handle dset(H5Dcreate2(loc, name.c_str(), Hdf5Type<T>::file(), space.id(), H5P_DEFAULT,
-                           dcpl.id(), H5P_DEFAULT),
-                H5Dclose, what);
-    if (!data.empty())
-        succeed(H5Dwrite(dset.id(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                         data.data()),
-                what);
+    succeed(H5Pset_fletcher32(dcpl.id()), what);
+    return dcpl;
+}
+
+// A 1-D dataset of n elements; n = 0 gives a 0-length dataset.
+void writeElements(hid_t loc, const std::string& name, hid_t file_type, hid_t memory_type,
+                   hsize_t n, const void* data, bool compress, const std::string& where) {
+    const std::string what = "cannot write dataset " + where;
+    const hsize_t dims[1] = {n};
+    Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, what);
+    Handle dcpl = datasetCreation(n, compress, what);
+    Handle dset(
+        H5Dcreate2(loc, name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+        H5Dclose, what);
+    if (n > 0) succeed(H5Dwrite(dset.id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+}
+
+template <class T>
+void writeDataset(hid_t loc, const std::string& name, const std::vector<T>& data,
+                  const std::string& where, bool compress = false) {
+    writeElements(loc, name, Hdf5Type<T>::file(), Hdf5Type<T>::memory(), data.size(), data.data(),
+                  compress, where);
 }
 
 void writeLevels(hid_t loc, const std::string& name,
                  const std::vector<BlockingAccumulator::Level>& levels, const std::string& where) {
-    const std::string what = "cannot write dataset " + where;
     std::vector<LevelRecord> records(levels.size());
     for (std::size_t k = 0; k < levels.size(); ++k)
         records[k] = {levels[k].count, levels[k].mean, levels[k].m2,
                       static_cast<std::uint8_t>(levels[k].has_pending ? 1 : 0), levels[k].pending};
     Handle file_type = levelFileType();
     Handle memory_type = levelMemoryType();
-    const hsize_t dims[1] = {static_cast<hsize_t>(records.size())};
-    Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, what);
-    Handle dset(H5Dcreate2(loc, name.c_str(), file_type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT,
-                           H5P_DEFAULT),
-                H5Dclose, what);
-    if (!records.empty())
-        succeed(H5Dwrite(dset.id(), memory_type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                         records.data()),
-                what);
+    writeElements(loc, name, file_type.id(), memory_type.id(), records.size(), records.data(),
+                  false, where);
 }
 
 void writeHeader(hid_t file) {
@@ -331,9 +352,9 @@ void writeHeader(hid_t file) {
         const hsize_t dims[1] = {2};
         const int version[2] = {1, 1};
         Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, what);
-        Handle attr(H5Acreate2(h5md.id(), "version", H5T_STD_I32LE, space.id(), H5P_DEFAULT,
-                               H5P_DEFAULT),
-                    H5Aclose, what);
+        Handle attr(
+            H5Acreate2(h5md.id(), "version", H5T_STD_I32LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+            H5Aclose, what);
         succeed(H5Awrite(attr.id(), H5T_NATIVE_INT, version), what);
     }
     Handle creator = createGroup(h5md.id(), "creator", "/h5md/creator");
@@ -399,8 +420,9 @@ void writeCheckpoint(hid_t file, const SimulationSnapshot& snap) {
 
 Handle fileAccess() {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create file access properties");
-    // 1.8 formats at the oldest: checksummed metadata, readable by HDF5 1.8 and later.
-    succeed(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST),
+    // 1.10 formats at the oldest, readable by HDF5 1.10 and later: all metadata is checksummed,
+    // the chunk indexes included (1.8's B-trees are not), and files are smaller.
+    succeed(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_LATEST),
             "cannot set the format bounds");
     // Closing the file closes anything left open, so the file is complete before the rename.
     succeed(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG), "cannot set the close degree");
@@ -430,14 +452,15 @@ void validateForWrite(const RunParameters& params, const TimeSeries& series) {
         if (key.empty()) throwInvalid("run parameters: empty key");
         for (std::size_t j = 0; j < i; ++j)
             if (params.values[j].first == key) throwInvalid("run parameters: repeated key " + key);
-        // Variable-length HDF5 strings end at the first NUL.
+        // HDF5's NUL-terminated strings end at the first NUL.
         if (const auto* s = std::get_if<std::string>(&value);
             s != nullptr && s->find('\0') != std::string::npos)
             throwInvalid("run parameters: the value of " + key + " contains a NUL character");
     }
     const std::size_t n = series.size();
     bool consistent = series.strain.size() == n;
-    for (const auto& v : series.values) consistent = consistent && v.size() == n;
+    for (const auto& v : series.values)
+        consistent = consistent && v.size() == n;
     if (!consistent) throw Error(ErrorCode::Internal, "time series columns differ in length");
 }
 
@@ -492,9 +515,9 @@ std::vector<T> readDataset(hid_t loc, const std::string& name, const std::string
     }
     std::vector<T> data(datasetLength(dset.id(), sizeof(T), where));
     if (!data.empty())
-        succeed(H5Dread(dset.id(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                        data.data()),
-                "cannot read " + where);
+        succeed(
+            H5Dread(dset.id(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+            "cannot read " + where);
     return data;
 }
 
@@ -510,11 +533,10 @@ std::vector<BlockingAccumulator::Level> readLevels(hid_t loc, const std::string&
             if (H5Tget_member_index(type.id(), member) < 0)
                 throw Failure(where + " has no member " + member);
     }
-    std::vector<LevelRecord> records(datasetLength(dset.id(), 33, where));
+    std::vector<LevelRecord> records(datasetLength(dset.id(), kLevelFileSize, where));
     Handle memory_type = levelMemoryType();
     if (!records.empty())
-        succeed(H5Dread(dset.id(), memory_type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                        records.data()),
+        succeed(H5Dread(dset.id(), memory_type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, records.data()),
                 "cannot read " + where);
     std::vector<BlockingAccumulator::Level> levels(records.size());
     for (std::size_t k = 0; k < records.size(); ++k)
@@ -556,20 +578,20 @@ std::string readStringAttribute(hid_t obj, const std::string& name, const std::s
     Handle file_type(H5Aget_type(attr.id()), H5Tclose, what);
     if (H5Tget_class(file_type.id()) != H5T_STRING)
         throw Failure("attribute " + where + "@" + name + " is not a string");
+    // Read with the file's own string type: HDF5 does not convert between ASCII and UTF-8.
+    Handle type(H5Tcopy(file_type.id()), H5Tclose, what);
     const htri_t variable = H5Tis_variable_str(file_type.id());
     if (variable < 0) fail(what);
-    if (variable > 0) {
-        Handle type = stringType();
+    if (variable > 0) { // as other tools write them
         char* text = nullptr;
         succeed(H5Aread(attr.id(), type.id(), &text), what);
         std::string value = text != nullptr ? text : "";
         H5free_memory(text);
         return value;
     }
-    // Fixed length (files written by other tools): read as is, without the NUL padding.
+    // Fixed length, as written here: the bytes up to the terminating NUL.
     const std::size_t size = H5Tget_size(file_type.id());
     if (size == 0) fail(what);
-    Handle type(H5Tcopy(file_type.id()), H5Tclose, what);
     std::string value(size, '\0');
     succeed(H5Aread(attr.id(), type.id(), value.data()), what);
     value.resize(value.find('\0') == std::string::npos ? size : value.find('\0'));
@@ -648,8 +670,7 @@ RunParameters readParameters(hid_t file) {
             params.values.emplace_back(name,
                                        readAttribute<double>(group.id(), name, "/parameters"));
         else if (type_class == H5T_STRING)
-            params.values.emplace_back(name,
-                                       readStringAttribute(group.id(), name, "/parameters"));
+            params.values.emplace_back(name, readStringAttribute(group.id(), name, "/parameters"));
         else
             throw Failure("attribute /parameters@" + name + " has an unsupported type");
     }
@@ -659,8 +680,8 @@ RunParameters readParameters(hid_t file) {
 TimeSeries readSeries(hid_t file) {
     Handle observables = openGroup(file, "observables", "/observables");
     TimeSeries series;
-    series.step = readDataset<std::uint64_t>(observables.id(), "strain/step",
-                                             "/observables/strain/step");
+    series.step =
+        readDataset<std::uint64_t>(observables.id(), "strain/step", "/observables/strain/step");
     series.strain =
         readDataset<double>(observables.id(), "strain/value", "/observables/strain/value");
     const std::size_t n = series.step.size();
@@ -702,15 +723,21 @@ SimulationSnapshot readCheckpoint(hid_t file) {
     const std::size_t n = snap.state.size();
     for (const auto& [name, member] : kParticleArrays)
         if ((snap.state.*member).size() != n)
-            throw Failure(std::string("/checkpoint/") + name + " and /checkpoint/x differ in length");
+            throw Failure(std::string("/checkpoint/") + name +
+                          " and /checkpoint/x differ in length");
     for (const auto& [name, member] : kDispArrays)
         if ((snap.*member).size() != n)
-            throw Failure(std::string("/checkpoint/") + name + " and /checkpoint/x differ in length");
+            throw Failure(std::string("/checkpoint/") + name +
+                          " and /checkpoint/x differ in length");
     return snap;
 }
 
 RunFileContents readHdf5(const std::filesystem::path& file_path) {
+#if H5_VERSION_GE(1, 12, 0)
+    const htri_t is_hdf5 = H5Fis_accessible(file_path.c_str(), H5P_DEFAULT);
+#else
     const htri_t is_hdf5 = H5Fis_hdf5(file_path.c_str());
+#endif
     if (is_hdf5 < 0) fail("cannot open");
     if (is_hdf5 == 0) throw Failure("not an HDF5 file");
     Handle fapl = fileAccess();
@@ -738,7 +765,8 @@ void RunFile::write(const std::filesystem::path& path, const RunParameters& para
     try {
         std::error_code ec;
         std::filesystem::create_directories(directory, ec);
-        if (ec) throw Failure("cannot create directory " + directory.string() + ": " + ec.message());
+        if (ec)
+            throw Failure("cannot create directory " + directory.string() + ": " + ec.message());
         {
             const std::lock_guard lock(hdf5Mutex());
             H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported as Error

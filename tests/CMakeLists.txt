@@ -36,3 +36,14 @@ target_link_libraries(sweep_tests PRIVATE jamsweep_sweep GTest::gtest_main)
 target_compile_definitions(sweep_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
 add_dependencies(sweep_tests jamsweep)
 gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+
+# The independent code: jamsweep against LAMMPS (Debian's lammps) at two state points. Skipped
+# (exit 77) where lmp is not installed; scripts/test.sh installs it.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+    add_test(NAME engine.LammpsAgreement
+        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/lammps/compare.py
+                --jamsweep $<TARGET_FILE:jamsweep>)
+    set_tests_properties(engine.LammpsAgreement PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200
+        RUN_SERIAL TRUE)
+endif()

@@ -99,8 +99,10 @@ bool sameLevels(const std::vector<BlockingAccumulator::Level>& a,
     for (std::size_t i = 0; i < a.values.size(); ++i) {
         const auto& [ka, va] = a.values[i];
         const auto& [kb, vb] = b.values[i];
-        if (ka != kb) return ::testing::AssertionFailure() << "key " << i << ": " << ka << " vs " << kb;
-        if (va.index() != vb.index()) return ::testing::AssertionFailure() << ka << ": type differs";
+        if (ka != kb)
+            return ::testing::AssertionFailure() << "key " << i << ": " << ka << " vs " << kb;
+        if (va.index() != vb.index())
+            return ::testing::AssertionFailure() << ka << ": type differs";
         bool same = true;
         if (const auto* i64 = std::get_if<std::int64_t>(&va)) same = *i64 == std::get<0>(vb);
         if (const auto* d = std::get_if<double>(&va)) same = sameBits(*d, std::get<1>(vb));
@@ -123,7 +125,7 @@ SimulationConfig realConfig() {
 // One real run, stopped in the middle of production, and the same run uninterrupted.
 struct EngineRun {
     SimulationConfig config = realConfig();
-    TimeSeries series;      // samples up to the snapshot
+    TimeSeries series; // samples up to the snapshot
     SimulationSnapshot snapshot;
     TimeSeries whole_series; // samples of the uninterrupted run
     SimulationResult whole;
@@ -162,7 +164,8 @@ std::string fileBytes(const fs::path& p) {
 
 std::vector<std::string> directoryEntries(const fs::path& dir) {
     std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+    for (const auto& entry : fs::directory_iterator(dir))
+        names.push_back(entry.path().filename());
     std::sort(names.begin(), names.end());
     return names;
 }
@@ -188,7 +191,11 @@ protected:
         fs::remove_all(m_dir);
         fs::create_directories(m_dir);
     }
-    void TearDown() override { fs::remove_all(m_dir); }
+    void TearDown() override {
+        // No file was left open, on the error paths too.
+        EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+        fs::remove_all(m_dir);
+    }
 
     fs::path m_dir;
 };
@@ -203,7 +210,8 @@ TEST_F(RunFileTest, RealSnapshotRoundTripsBitwise) {
     ASSERT_GT(run.snapshot.list_neighbours.size(), 0u);
     ASSERT_GT(run.snapshot.list_builds, 0u);
     ASSERT_GT(run.snapshot.since_build, 0.0); // not a rebuild step: the displacements are nonzero
-    for (int o = 0; o < kObservableCount; ++o) ASSERT_GT(run.snapshot.stats[o].size(), 2u);
+    for (int o = 0; o < kObservableCount; ++o)
+        ASSERT_GT(run.snapshot.stats[o].size(), 2u);
     ASSERT_GT(run.snapshot.preparation.iterations, 0);
 
     const fs::path path = m_dir / "run.h5";
@@ -294,13 +302,17 @@ TEST_F(RunFileTest, LayoutFollowsTheDocumentation) {
     RunFile::write(path, someParameters(), run.series, &run.snapshot);
     const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(file, 0);
-    std::vector<std::string> links = {"h5md",       "h5md/creator",    "parameters",
-                                      "observables", "observables/strain",
+    std::vector<std::string> links = {"h5md",
+                                      "h5md/creator",
+                                      "parameters",
+                                      "observables",
+                                      "observables/strain",
                                       "observables/strain/step",
-                                      "observables/strain/value", "checkpoint",
+                                      "observables/strain/value",
+                                      "checkpoint",
                                       "checkpoint/stats"};
-    for (const char* name : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "radius",
-                             "disp_x", "disp_y", "disp_z", "list_start", "list_neighbours"})
+    for (const char* name : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "radius", "disp_x",
+                             "disp_y", "disp_z", "list_start", "list_neighbours"})
         links.push_back(std::string("checkpoint/") + name);
     for (std::string_view name : kObservableNames) {
         links.push_back("observables/" + std::string(name));
@@ -352,9 +364,25 @@ TEST_F(RunFileTest, ATruncatedFileIsAStorageErrorAndUntouched) {
         fs::copy_file(whole, path);
         fs::resize_file(path, length);
         const std::string before = fileBytes(path);
-        expectStorageError(path, ": ");
+        expectStorageError(path, "truncated");
         EXPECT_EQ(fileBytes(path), before) << length;
     }
+}
+
+// One flipped bit in the particle positions: resuming from it would silently change the run.
+TEST_F(RunFileTest, ADamagedCheckpointIsAStorageErrorAndUntouched) {
+    const EngineRun& run = engineRun();
+    const fs::path path = m_dir / "damaged.h5";
+    RunFile::write(path, someParameters(), run.series, &run.snapshot);
+    std::string bytes = fileBytes(path);
+    const std::string positions(reinterpret_cast<const char*>(run.snapshot.state.x.data()),
+                                16 * sizeof(double));
+    const std::size_t at = bytes.find(positions);
+    ASSERT_NE(at, std::string::npos) << "the positions are not stored verbatim";
+    bytes[at + 8 * sizeof(double) + 3] ^= 0x10;
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    expectStorageError(path, "/checkpoint/x");
+    EXPECT_EQ(fileBytes(path), bytes);
 }
 
 TEST_F(RunFileTest, AnotherHdf5FileIsNotARunFile) {
@@ -422,14 +450,16 @@ TEST(TimeSeries, TruncateKeepsTheFirstSamples) {
         Sample s;
         s.step = 10 * i;
         s.strain = 0.1 * static_cast<double>(i);
-        for (int o = 0; o < kObservableCount; ++o) s.values[o] = static_cast<double>(i * 100 + o);
+        for (int o = 0; o < kObservableCount; ++o)
+            s.values[o] = static_cast<double>(i * 100 + o);
         series.append(s);
     }
     ASSERT_EQ(series.size(), 5u);
     series.truncate(3);
     ASSERT_EQ(series.size(), 3u);
     EXPECT_EQ(series.strain.size(), 3u);
-    for (int o = 0; o < kObservableCount; ++o) EXPECT_EQ(series.values[o].size(), 3u);
+    for (int o = 0; o < kObservableCount; ++o)
+        EXPECT_EQ(series.values[o].size(), 3u);
     const Sample last = series.sample(2);
     EXPECT_EQ(last.step, 20u);
     EXPECT_EQ(last.strain, 0.1 * 2.0);
@@ -438,5 +468,6 @@ TEST(TimeSeries, TruncateKeepsTheFirstSamples) {
     EXPECT_EQ(series.size(), 3u);
     series.truncate(0);
     EXPECT_EQ(series.size(), 0u);
-    for (int o = 0; o < kObservableCount; ++o) EXPECT_TRUE(series.values[o].empty());
+    for (int o = 0; o < kObservableCount; ++o)
+        EXPECT_TRUE(series.values[o].empty());
 }

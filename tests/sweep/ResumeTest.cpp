@@ -2,6 +2,7 @@
 // bit the results of an uninterrupted run, with no row lost or doubled. Runs the real binary.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>

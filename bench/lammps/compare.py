@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""jamsweep against LAMMPS on the same model at a few (nu, Gamma) points.
+
+For each point it runs `jamsweep simulate --json` and `reference.py` (LAMMPS) side by side, one
+per core, and prints both codes' Sigma, Pi, T and Z with their errors and the difference in units
+of the combined error. It exits 1 if any |difference| exceeds --max-z combined errors, and 77
+(CTest's skip code) when `lmp` is not installed.
+
+  bench/lammps/compare.py --jamsweep build/cli/jamsweep [--point 0.62:1e-2 ...] [--prod-strain 30]
+"""
+
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+KEYS = (("sigma", "Sigma"), ("pi", "Pi"), ("temperature", "T"), ("coordination", "Z"))
+
+
+def run_json(cmd):
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--jamsweep", required=True)
+    ap.add_argument("--point", action="append", help="nu:Gamma, repeatable")
+    ap.add_argument("--n", type=int, default=1728)
+    ap.add_argument("--equil-strain", type=float, default=2.0)
+    ap.add_argument("--prod-strain", type=float, default=30.0)
+    ap.add_argument("--max-z", type=float, default=4.0)
+    ap.add_argument("--seed", type=int, default=1)
+    args = ap.parse_args()
+    if shutil.which(os.environ.get("LMP", "lmp")) is None:
+        print("compare.py: lmp (Debian package lammps) is not installed: skipped")
+        return 77
+    points = args.point or ["0.62:1e-2", "0.66:1e-2"]
+    common = ["--n", str(args.n), "--equil-strain", str(args.equil_strain),
+              "--prod-strain", str(args.prod_strain), "--seed", str(args.seed)]
+    worst = 0.0
+    print("| nu | Gamma | observable | jamsweep | LAMMPS | difference / combined error |")
+    print("|---|---|---|---|---|---|")
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        for point in points:
+            nu, gamma = point.split(":")
+            ours = pool.submit(run_json, [args.jamsweep, "simulate", "--nu", nu, "--gamma", gamma,
+                                          "--json"] + common)
+            theirs = pool.submit(run_json, [sys.executable, os.path.join(HERE, "reference.py"),
+                                            "--nu", nu, "--gamma", gamma] + common)
+            a, b = ours.result(), theirs.result()
+            for key, label in KEYS:
+                err = math.hypot(a[key + "_err"], b[key + "_err"])
+                z = (a[key] - b[key]) / err if err > 0 else float("inf")
+                worst = max(worst, abs(z))
+                print("| %s | %s | %s | %.5g ± %.2g | %.5g ± %.2g | %+.2f |"
+                      % (nu, gamma, label, a[key], a[key + "_err"], b[key], b[key + "_err"], z))
+            print("| %s | %s | particle-steps/s | %.3g | %.3g | |"
+                  % (nu, gamma, a["particle_steps_per_s"], b["particle_steps_per_s"]), flush=True)
+    print("largest |difference| = %.2f combined errors (limit %.1f)" % (worst, args.max_z))
+    return 0 if worst <= args.max_z else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
