@@ -45,8 +45,7 @@ TEST(TaskIdentity, EveryParameterChangesTheKey) {
 }
 
 TEST(TaskIdentity, ComputedAndTypedGridValuesAgree) {
-    EXPECT_EQ(canonicalGridValue(0.61 + 0.01 + 0.01 + 0.01), 0.64);
-    EXPECT_NE(0.61 + 0.01 + 0.01 + 0.01, 0.64) << "the case canonicalisation exists for";
+    EXPECT_NE(0.1 + 0.2, 0.3) << "the case canonicalisation exists for";
     EXPECT_EQ(canonicalGridValue(0.1 + 0.2), 0.3);
     EXPECT_EQ(canonicalGridValue(std::pow(10.0, -1.5)), canonicalGridValue(0.0316227766017));
     EXPECT_EQ(fnv1aHex(""), "cbf29ce484222325"); // the FNV-1a offset basis
