@@ -3,6 +3,9 @@
 // elasticEnergy() and eta(); Observe adds the virial, contact count, dissipation and elastic
 // energy, which are only needed on sampling steps. The dashpot uses the velocities (ux, uy, uz),
 // which the integrator may predict (see Simulation.cpp); by default the state's own.
+//
+// The contact itself is one inline kernel, contactForce(); it runs over the list's pairs inside
+// the box (no image arithmetic) and over its pairs through a face (fixed image shifts).
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +24,38 @@ struct ContactSums {
     double elastic_energy = 0.0; // [k a^2]
 };
 
+namespace detail {
+
+struct PairSums {
+    double wxx = 0, wyy = 0, wzz = 0, wxy = 0, wxz = 0, wyz = 0, diss = 0, energy = 0;
+    std::uint64_t contacts = 0;
+};
+
+// Force on i from j for separation d = r_i - r_j and relative velocity dv; false if apart.
+template <class Law, bool Observe>
+inline bool contactForce(const Law& law, double eta, double rsum, double dx, double dy, double dz,
+                         double dvx, double dvy, double dvz, double& fx, double& fy, double& fz,
+                         PairSums& sums) {
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    if (r2 >= rsum * rsum || r2 == 0.0) return false;
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double delta = rsum - r;
+    const double vn = (dvx * dx + dvy * dy + dvz * dz) * inv_r;
+    const double f_over_r = (law.elasticForce(delta, rsum) - eta * vn) * inv_r;
+    fx = f_over_r * dx, fy = f_over_r * dy, fz = f_over_r * dz;
+    if constexpr (Observe) {
+        sums.wxx += dx * fx, sums.wyy += dy * fy, sums.wzz += dz * fz;
+        sums.wxy += dx * fy, sums.wxz += dx * fz, sums.wyz += dy * fz;
+        sums.diss += eta * vn * vn;
+        sums.energy += law.elasticEnergy(delta, rsum);
+        ++sums.contacts;
+    }
+    return true;
+}
+
+} // namespace detail
+
 template <class Law, bool Observe>
 void computeContactForces(const Law& law, ParticleState& s, const LeesEdwardsBox& box,
                           const NeighbourList& list, ContactSums* sums, const double* ux,
@@ -37,64 +72,52 @@ void computeContactForces(const Law& law, ParticleState& s, const LeesEdwardsBox
     double* __restrict fy = s.fy.data();
     double* __restrict fz = s.fz.data();
     for (std::size_t i = 0; i < n; ++i) fx[i] = fy[i] = fz[i] = 0.0;
-
-    const double lx = box.lx(), ly = box.ly(), lz = box.lz();
-    const double hx = 0.5 * lx, hy = 0.5 * ly, hz = 0.5 * lz;
-    const double offset = box.offset(), vshift = box.imageVelocity();
     const double eta = law.eta();
+    detail::PairSums acc;
+
+    // Pairs inside the box.
     const std::uint32_t* __restrict start = list.start().data();
     const std::uint32_t* __restrict nb = list.neighbours().data();
-
-    double wxx = 0, wyy = 0, wzz = 0, wxy = 0, wxz = 0, wyz = 0, diss = 0, energy = 0;
-    std::uint64_t contacts = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
         double fxi = 0, fyi = 0, fzi = 0;
         for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
             const std::uint32_t j = nb[k];
-            double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-            double dvx = vxi - vx[j];
-            // Lees-Edwards nearest image: crossing z moves the image by the offset and its
-            // x velocity by gamma Lz.
-            if (dz > hz) {
-                dz -= lz, dx -= offset, dvx -= vshift;
-            } else if (dz < -hz) {
-                dz += lz, dx += offset, dvx += vshift;
-            }
-            if (dx > hx) dx -= lx;
-            if (dx > hx) dx -= lx;
-            if (dx < -hx) dx += lx;
-            if (dx < -hx) dx += lx;
-            if (dy > hy) dy -= ly;
-            if (dy < -hy) dy += ly;
-            const double rsum = ri + rad[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            if (r2 >= rsum * rsum || r2 == 0.0) continue;
-            const double r = std::sqrt(r2);
-            const double inv_r = 1.0 / r;
-            const double delta = rsum - r;
-            const double vn = (dvx * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz) * inv_r;
-            const double fn = law.elasticForce(delta, rsum) - eta * vn;
-            const double f_over_r = fn * inv_r;
-            const double fxij = f_over_r * dx, fyij = f_over_r * dy, fzij = f_over_r * dz;
+            double fxij, fyij, fzij;
+            if (!detail::contactForce<Law, Observe>(law, eta, ri + rad[j], xi - x[j], yi - y[j],
+                                                    zi - z[j], vxi - vx[j], vyi - vy[j],
+                                                    vzi - vz[j], fxij, fyij, fzij, acc))
+                continue;
             fxi += fxij, fyi += fyij, fzi += fzij;
             fx[j] -= fxij, fy[j] -= fyij, fz[j] -= fzij;
-            if constexpr (Observe) {
-                wxx += dx * fxij, wyy += dy * fyij, wzz += dz * fzij;
-                wxy += dx * fyij, wxz += dx * fzij, wyz += dy * fzij;
-                diss += eta * vn * vn;
-                energy += law.elasticEnergy(delta, rsum);
-                ++contacts;
-            }
         }
         fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
     }
+
+    // Pairs through a face: the image of j is shifted by (nz offset + nx Lx, ny Ly, nz Lz) and
+    // moves faster by nz gamma Lz along x.
+    const double offset = NeighbourList::continuousOffset(box, list.offsetAtBuild());
+    const double lx = box.lx(), ly = box.ly(), lz = box.lz(), vshift = box.imageVelocity();
+    for (const ImagePair& p : list.imagePairs()) {
+        const std::uint32_t i = p.i, j = p.j;
+        const double dx = x[i] - x[j] - (p.nz * offset + p.nx * lx);
+        const double dy = y[i] - y[j] - p.ny * ly;
+        const double dz = z[i] - z[j] - p.nz * lz;
+        double fxij, fyij, fzij;
+        if (!detail::contactForce<Law, Observe>(law, eta, rad[i] + rad[j], dx, dy, dz,
+                                                vx[i] - vx[j] - p.nz * vshift, vy[i] - vy[j],
+                                                vz[i] - vz[j], fxij, fyij, fzij, acc))
+            continue;
+        fx[i] += fxij, fy[i] += fyij, fz[i] += fzij;
+        fx[j] -= fxij, fy[j] -= fyij, fz[j] -= fzij;
+    }
+
     if constexpr (Observe) {
-        sums->virial = {wxx, wyy, wzz, wxy, wxz, wyz};
-        sums->contacts = contacts;
-        sums->dissipation = diss;
-        sums->elastic_energy = energy;
+        sums->virial = {acc.wxx, acc.wyy, acc.wzz, acc.wxy, acc.wxz, acc.wyz};
+        sums->contacts = acc.contacts;
+        sums->dissipation = acc.diss;
+        sums->elastic_energy = acc.energy;
     } else {
         (void)sums;
     }

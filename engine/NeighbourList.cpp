@@ -5,16 +5,6 @@
 
 namespace jamsweep {
 
-namespace {
-
-inline double separationSquared(const ParticleState& s, const LeesEdwardsBox& box, std::size_t i,
-                                std::size_t j) {
-    double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j], dvx = 0.0;
-    box.minimumImage(dx, dy, dz, dvx);
-    return dx * dx + dy * dy + dz * dz;
-}
-
-} // namespace
 
 // Each pair is listed within its own contact distance plus the skin: in the four-size mixture
 // that lists about half as many pairs as one range for all.
@@ -23,15 +13,33 @@ double NeighbourList::pairRange2(const ParticleState& s, std::size_t i, std::siz
     return r * r;
 }
 
+void NeighbourList::consider(const ParticleState& s, const LeesEdwardsBox& box, std::uint32_t i,
+                             std::uint32_t j) {
+    const double raw_x = s.x[i] - s.x[j], raw_y = s.y[i] - s.y[j], raw_z = s.z[i] - s.z[j];
+    double dx = raw_x, dy = raw_y, dz = raw_z, dvx = 0.0;
+    box.minimumImage(dx, dy, dz, dvx);
+    if (dx * dx + dy * dy + dz * dz >= pairRange2(s, i, j)) return;
+    // The image integers of the nearest image: raw - separation = (nz offset + nx Lx, ny Ly, nz Lz).
+    const int nz = static_cast<int>(std::lround((raw_z - dz) / box.lz()));
+    const int nx = static_cast<int>(std::lround((raw_x - dx - nz * box.offset()) / box.lx()));
+    const int ny = static_cast<int>(std::lround((raw_y - dy) / box.ly()));
+    if (nx == 0 && ny == 0 && nz == 0)
+        m_neighbours.push_back(j);
+    else
+        m_image_pairs.push_back({i, j, static_cast<std::int8_t>(nx), static_cast<std::int8_t>(ny),
+                                 static_cast<std::int8_t>(nz)});
+}
+
 void NeighbourList::buildBruteForce(const ParticleState& s, const LeesEdwardsBox& box) {
     const std::size_t n = s.size();
     m_start.assign(n + 1, 0);
     m_neighbours.clear();
+    m_image_pairs.clear();
+    m_offset_at_build = box.offset();
     for (std::size_t i = 0; i < n; ++i) {
         m_start[i] = static_cast<std::uint32_t>(m_neighbours.size());
         for (std::size_t j = i + 1; j < n; ++j)
-            if (separationSquared(s, box, i, j) < pairRange2(s, i, j))
-                m_neighbours.push_back(static_cast<std::uint32_t>(j));
+            consider(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
     }
     m_start[n] = static_cast<std::uint32_t>(m_neighbours.size());
     ++m_builds;
@@ -56,10 +64,14 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
     // Counting sort of particles into cells; within a cell particles keep index order.
     m_cell_of.resize(n);
     m_cell_start.assign(ncells + 1, 0);
+    // Positions may lie slightly outside the box (they are wrapped only at builds); the cell is
+    // that of the wrapped position. Across z that shifts x by the offset.
     for (std::size_t i = 0; i < n; ++i) {
-        const int ix = std::min(static_cast<int>(s.x[i] / wx), ncx - 1);
-        const int iy = std::min(static_cast<int>(s.y[i] / wy), ncy - 1);
-        const int iz = std::min(static_cast<int>(s.z[i] / wz), ncz - 1);
+        double x = s.x[i], y = s.y[i], z = s.z[i], vx = 0.0;
+        box.wrap(x, y, z, vx);
+        const int ix = std::clamp(static_cast<int>(x / wx), 0, ncx - 1);
+        const int iy = std::clamp(static_cast<int>(y / wy), 0, ncy - 1);
+        const int iz = std::clamp(static_cast<int>(z / wz), 0, ncz - 1);
         m_cell_of[i] = cellIndex(ix, iy, iz);
         ++m_cell_start[m_cell_of[i] + 1];
     }
@@ -104,6 +116,8 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
 
     m_start.assign(n + 1, 0);
     m_neighbours.clear();
+    m_image_pairs.clear();
+    m_offset_at_build = box.offset();
     for (std::size_t i = 0; i < n; ++i) {
         m_start[i] = static_cast<std::uint32_t>(m_neighbours.size());
         const std::uint32_t c = m_cell_of[i];
@@ -111,8 +125,7 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
             const std::uint32_t cn = m_stencil[k];
             for (std::uint32_t p = m_cell_start[cn]; p < m_cell_start[cn + 1]; ++p) {
                 const std::uint32_t j = m_cell_particles[p];
-                if (j > i && separationSquared(s, box, i, j) < pairRange2(s, i, j))
-                    m_neighbours.push_back(j);
+                if (j > i) consider(s, box, static_cast<std::uint32_t>(i), j);
             }
         }
     }

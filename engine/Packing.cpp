@@ -36,6 +36,10 @@ LeesEdwardsBox placeRandomly(ParticleState& s, std::size_t n, double nu, std::ui
 
 namespace {
 
+void wrapAll(ParticleState& s, const LeesEdwardsBox& box) {
+    for (std::size_t i = 0; i < s.size(); ++i) box.wrap(s.x[i], s.y[i], s.z[i], s.vx[i]);
+}
+
 template <class Law>
 RelaxationReport fire(const Law& law, ParticleState& s, const LeesEdwardsBox& box,
                       int max_iterations, double force_tolerance) {
@@ -96,10 +100,9 @@ RelaxationReport fire(const Law& law, ParticleState& s, const LeesEdwardsBox& bo
             s.x[i] += dx, s.y[i] += dy, s.z[i] += dz;
             double ex = s.x[i] - x0[i], ey = s.y[i] - y0[i], ez = s.z[i] - z0[i];
             max_moved2 = std::max(max_moved2, ex * ex + ey * ey + ez * ez);
-            double vx_dummy = 0.0;
-            box.wrap(s.x[i], s.y[i], s.z[i], vx_dummy);
         }
         if (4.0 * max_moved2 >= list.skin() * list.skin()) {
+            wrapAll(s, box); // the list fixes each pair's image: wrap only when rebuilding it
             list.build(s, box);
             x0 = s.x, y0 = s.y, z0 = s.z;
         }
@@ -115,6 +118,7 @@ RelaxationReport fire(const Law& law, ParticleState& s, const LeesEdwardsBox& bo
             const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
             report.max_overlap = std::max(report.max_overlap, delta);
         }
+    wrapAll(s, box);
     std::fill(s.vx.begin(), s.vx.end(), 0.0);
     std::fill(s.vy.begin(), s.vy.end(), 0.0);
     std::fill(s.vz.begin(), s.vz.end(), 0.0);

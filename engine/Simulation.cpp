@@ -60,7 +60,16 @@ Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot&
     m_step = snap.step;
     m_dx = snap.disp_x, m_dy = snap.disp_y, m_dz = snap.disp_z;
     m_since_build = snap.since_build;
-    m_list.restore(snap.list_start, snap.list_neighbours, snap.list_builds);
+    std::vector<ImagePair> image_pairs(snap.list_image_pairs.size() / 3);
+    for (std::size_t k = 0; k < image_pairs.size(); ++k) {
+        const std::uint32_t code = snap.list_image_pairs[3 * k + 2];
+        image_pairs[k] = {snap.list_image_pairs[3 * k], snap.list_image_pairs[3 * k + 1],
+                          static_cast<std::int8_t>(static_cast<int>(code & 0xff) - 128),
+                          static_cast<std::int8_t>(static_cast<int>((code >> 8) & 0xff) - 128),
+                          static_cast<std::int8_t>(static_cast<int>((code >> 16) & 0xff) - 128)};
+    }
+    m_list.restore(snap.list_start, snap.list_neighbours, std::move(image_pairs),
+                   snap.list_offset_at_build, snap.list_builds);
     for (int o = 0; o < kObservableCount; ++o) m_stats[o].restore(snap.stats[o]);
     m_preparation = snap.preparation;
     m_preparation_s = snap.preparation_s;
@@ -77,6 +86,12 @@ SimulationSnapshot Simulation::snapshot() const {
     snap.list_start = m_list.start();
     snap.list_neighbours = m_list.neighbours();
     snap.list_builds = m_list.builds();
+    snap.list_offset_at_build = m_list.offsetAtBuild();
+    for (const ImagePair& p : m_list.imagePairs()) {
+        const auto byte = [](std::int8_t v) { return static_cast<std::uint32_t>(v + 128); };
+        snap.list_image_pairs.insert(snap.list_image_pairs.end(),
+                                     {p.i, p.j, byte(p.nx) | byte(p.ny) << 8 | byte(p.nz) << 16});
+    }
     for (int o = 0; o < kObservableCount; ++o) snap.stats[o] = m_stats[o].levels();
     snap.preparation = m_preparation;
     snap.preparation_s = m_preparation_s;
@@ -153,7 +168,7 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
     for (std::uint64_t k = 0; k < steps; ++k) {
         m_box.advance(dt);
         double max_disp2 = 0.0, max_jump2 = 0.0;
-        bool escaped = false, jumped = false;
+        bool jumped = false;
         for (std::size_t i = 0; i < n; ++i) {
             vx[i] += half_dt * fx[i], vy[i] += half_dt * fy[i], vz[i] += half_dt * fz[i];
             const double ddx = vx[i] * dt, ddy = vy[i] * dt, ddz = vz[i] * dt;
@@ -164,8 +179,8 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
             jumped |= !(jump2 <= max_step2); // also catches NaN
             max_jump2 = std::max(max_jump2, jump2);
             max_disp2 = std::max(max_disp2, px[i] * px[i] + py[i] * py[i] + pz[i] * pz[i]);
+            // not wrapped: positions return to the box at the next list build
             x[i] += ddx, y[i] += ddy, z[i] += ddz;
-            escaped |= !m_box.wrap(x[i], y[i], z[i], vx[i]);
             ux[i] = vx[i] + half_dt * fx[i], uy[i] = vy[i] + half_dt * fy[i];
             uz[i] = vz[i] + half_dt * fz[i];
         }
@@ -173,13 +188,17 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
             blewUp("a particle moved " + std::to_string(std::sqrt(max_jump2)) +
                        " a in one step, more than half the skin (dt too large?)",
                    m_step + 1);
-        if (escaped) blewUp("a particle left the box", m_step + 1);
         m_since_build += dt;
         if (!m_list.isValid(std::sqrt(max_disp2), shear, m_since_build)) {
             for (std::size_t i = 0; i < n; ++i)
                 if (!std::isfinite(x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i]))
                     blewUp("particle " + std::to_string(i) + " has a non-finite position or velocity",
                            m_step + 1);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double before = vx[i];
+                m_box.wrap(x[i], y[i], z[i], vx[i]);
+                ux[i] += vx[i] - before; // the Lees-Edwards velocity jump, if it crossed z
+            }
             m_list.build(s, m_box);
             std::fill(m_dx.begin(), m_dx.end(), 0.0);
             std::fill(m_dy.begin(), m_dy.end(), 0.0);

@@ -13,12 +13,16 @@
 namespace jamsweep {
 
 struct SimulationSnapshot {
-    ParticleState state; // forces included: the next half kick uses them
+    ParticleState state; // forces included: the next half kick uses them; positions may lie just
+                         // outside the box (they are wrapped at list builds)
     double lx = 0, ly = 0, lz = 0, offset = 0;
     std::uint64_t step = 0;
     std::vector<double> disp_x, disp_y, disp_z; // displacement relative to the flow since the build
     double since_build = 0;
     std::vector<std::uint32_t> list_start, list_neighbours;
+    // pairs through a face: (i, j, code) triples, code = (nx+128) | (ny+128) << 8 | (nz+128) << 16
+    std::vector<std::uint32_t> list_image_pairs;
+    double list_offset_at_build = 0;
     std::uint64_t list_builds = 0;
     std::array<std::vector<BlockingAccumulator::Level>, kObservableCount> stats;
     RelaxationReport preparation;

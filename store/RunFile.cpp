@@ -228,16 +228,18 @@ constexpr std::array<Field<SimulationSnapshot, DoubleArray>, 3> kDispArrays = {{
     {"disp_y", &SimulationSnapshot::disp_y},
     {"disp_z", &SimulationSnapshot::disp_z},
 }};
-constexpr std::array<Field<SimulationSnapshot, IndexArray>, 2> kListArrays = {{
+constexpr std::array<Field<SimulationSnapshot, IndexArray>, 3> kListArrays = {{
     {"list_start", &SimulationSnapshot::list_start},
     {"list_neighbours", &SimulationSnapshot::list_neighbours},
+    {"list_image_pairs", &SimulationSnapshot::list_image_pairs},
 }};
-constexpr std::array<Field<SimulationSnapshot, double>, 7> kDoubleScalars = {{
+constexpr std::array<Field<SimulationSnapshot, double>, 8> kDoubleScalars = {{
     {"lx", &SimulationSnapshot::lx},
     {"ly", &SimulationSnapshot::ly},
     {"lz", &SimulationSnapshot::lz},
     {"offset", &SimulationSnapshot::offset},
     {"since_build", &SimulationSnapshot::since_build},
+    {"list_offset_at_build", &SimulationSnapshot::list_offset_at_build},
     {"preparation_s", &SimulationSnapshot::preparation_s},
     {"stepping_s", &SimulationSnapshot::stepping_s},
 }};
@@ -257,13 +259,15 @@ static_assert(sizeof(ParticleState) == 10 * sizeof(DoubleArray));
 static_assert(sizeof(RelaxationReport) == 8 + 2 * sizeof(double)); // the int is padded to 8
 static_assert(sizeof(BlockingAccumulator::Level) == 5 * sizeof(double));
 static_assert(sizeof(SimulationSnapshot) ==
-              sizeof(ParticleState) + 3 * sizeof(DoubleArray) + 2 * sizeof(IndexArray) +
-                  kDoubleScalars.size() * sizeof(double) + kCountScalars.size() * 8 +
-                  sizeof(SimulationSnapshot::stats) + sizeof(RelaxationReport));
+              sizeof(ParticleState) + 3 * sizeof(DoubleArray) +
+                  kListArrays.size() * sizeof(IndexArray) + kDoubleScalars.size() * sizeof(double) +
+                  kCountScalars.size() * 8 + sizeof(SimulationSnapshot::stats) +
+                  sizeof(RelaxationReport));
 
 constexpr const char* kLayoutAttribute = "jamsweep_run_file";
 constexpr const char* kCreator = "jamsweep";
 constexpr hsize_t kChunk = 16384; // elements per chunk: 128 KiB of doubles
+constexpr unsigned kMaxCompactAttributes = 65535;
 
 // ---------------------------------------------------------------------------------------- write
 
@@ -367,6 +371,10 @@ void writeParameters(hid_t file, const RunParameters& params) {
     Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "cannot create group /parameters");
     succeed(H5Pset_attr_creation_order(gcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
             "cannot create group /parameters");
+    // All attributes stay in the checksummed object header: past 8 of them HDF5 would move them
+    // to "dense" storage, which keeps values over a few KiB without a checksum.
+    succeed(H5Pset_attr_phase_change(gcpl.id(), kMaxCompactAttributes, 0),
+            "cannot create group /parameters");
     Handle group = createGroup(file, "parameters", "/parameters", gcpl.id());
     for (const auto& [key, value] : params.values) {
         if (const auto* i = std::get_if<std::int64_t>(&value))
@@ -450,12 +458,19 @@ void validateForWrite(const RunParameters& params, const TimeSeries& series) {
     for (std::size_t i = 0; i < params.values.size(); ++i) {
         const auto& [key, value] = params.values[i];
         if (key.empty()) throwInvalid("run parameters: empty key");
+        if (key.size() > RunFile::kMaxParameterBytes)
+            throwInvalid("run parameters: key longer than " +
+                         std::to_string(RunFile::kMaxParameterBytes) + " bytes");
         for (std::size_t j = 0; j < i; ++j)
             if (params.values[j].first == key) throwInvalid("run parameters: repeated key " + key);
         // HDF5's NUL-terminated strings end at the first NUL.
         if (const auto* s = std::get_if<std::string>(&value);
             s != nullptr && s->find('\0') != std::string::npos)
             throwInvalid("run parameters: the value of " + key + " contains a NUL character");
+        if (const auto* s = std::get_if<std::string>(&value);
+            s != nullptr && s->size() > RunFile::kMaxParameterBytes)
+            throwInvalid("run parameters: the value of " + key + " is longer than " +
+                         std::to_string(RunFile::kMaxParameterBytes) + " bytes");
     }
     const std::size_t n = series.size();
     bool consistent = series.strain.size() == n;

@@ -53,9 +53,10 @@ class RunFile {
 public:
     // Writes the whole file atomically: to "<path>.tmp.<pid>", then fsync and rename(2) over
     // path, so that a kill -9 at any moment leaves either the old or the new complete file.
-    // Creates parent directories. Throws Error(InvalidInput) for an empty or repeated parameter
-    // key or a string with a NUL character, Error(Storage) for file trouble; on failure the old
-    // file is untouched and the temporary file is removed. One writer per path per process.
+    // Creates parent directories. Throws Error(InvalidInput) for an empty, repeated or too long
+    // parameter key and for a string value that is too long or has a NUL character,
+    // Error(Storage) for file trouble; on failure the old file is untouched and the temporary
+    // file is removed. One writer per path per process.
     static void write(const std::filesystem::path& path, const RunParameters& params,
                       const TimeSeries& series, const SimulationSnapshot* checkpoint);
     // Throws Error(Storage, "<path>: <reason>") for a missing, corrupt or foreign file. Never
@@ -64,6 +65,9 @@ public:
 
     // Layout version in the root attribute "jamsweep_run_file"; read() refuses other versions.
     static constexpr std::int64_t kLayoutVersion = 1;
+    // Longest parameter key or string value: longer ones would leave the checksummed object
+    // header (docs/runfile.md).
+    static constexpr std::size_t kMaxParameterBytes = 16384;
 };
 
 } // namespace jamsweep

@@ -12,11 +12,14 @@ namespace {
 
 using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
 
+// Both parts of the list: the pairs inside the box and those through a face.
 PairSet listedPairs(const NeighbourList& list) {
     PairSet out;
     for (std::uint32_t i = 0; i + 1 < list.start().size(); ++i)
         for (std::uint32_t k = list.start()[i]; k < list.start()[i + 1]; ++k)
-            out.insert({i, list.neighbours()[k]});
+            EXPECT_TRUE(out.insert({i, list.neighbours()[k]}).second);
+    for (const ImagePair& p : list.imagePairs()) EXPECT_TRUE(out.insert({p.i, p.j}).second);
+    EXPECT_EQ(out.size(), list.pairCount()) << "no pair listed twice";
     return out;
 }
 
@@ -62,6 +65,7 @@ TEST(NeighbourList, CellListAndSkinFindExactlyTheBruteForceContacts) {
         ++checks;
     }
     EXPECT_GT(checks, 40);
+    EXPECT_GT(sim.neighbourList().imagePairs().size(), 100u) << "pairs through the faces are tested too";
     EXPECT_GT(contact_total / checks, 1728u * 2) << "a dense packing has Z > 4";
     EXPECT_GT(sim.neighbourList().builds() - builds_before, 10u) << "the list must be rebuilt";
     EXPECT_GT(sim.box().shearRate() * sim.step() * sim.timeStep(), 3.9) << "several offset wraps";

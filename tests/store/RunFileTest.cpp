@@ -71,6 +71,8 @@ bool sameLevels(const std::vector<BlockingAccumulator::Level>& a,
     check(sameBits(a.since_build, b.since_build), "since_build");
     check(sameBits(a.list_start, b.list_start), "list_start");
     check(sameBits(a.list_neighbours, b.list_neighbours), "list_neighbours");
+    check(sameBits(a.list_image_pairs, b.list_image_pairs), "list_image_pairs");
+    check(sameBits(a.list_offset_at_build, b.list_offset_at_build), "list_offset_at_build");
     check(sameBits(a.list_builds, b.list_builds), "list_builds");
     for (int o = 0; o < kObservableCount; ++o)
         check(sameLevels(a.stats[o], b.stats[o]), kObservableNames[o].data());
@@ -272,7 +274,7 @@ TEST_F(RunFileTest, ParametersOfAllThreeTypesRoundTripInOrder) {
     p.set("nan", std::numeric_limits<double>::quiet_NaN());
     p.set("empty", std::string());
     p.set("unicode", std::string("\u03bd = 0.62, \u0393 = 2\u00b710\u207b\u00b2"));
-    p.set("long", std::string(100'000, 'x'));
+    p.set("longest", std::string(RunFile::kMaxParameterBytes, 'x'));
     p.set("alpha", std::int64_t{-1});
     const fs::path path = m_dir / "params.h5";
     RunFile::write(path, p, TimeSeries{}, nullptr);
@@ -311,8 +313,9 @@ TEST_F(RunFileTest, LayoutFollowsTheDocumentation) {
                                       "observables/strain/value",
                                       "checkpoint",
                                       "checkpoint/stats"};
-    for (const char* name : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "radius", "disp_x",
-                             "disp_y", "disp_z", "list_start", "list_neighbours"})
+    for (const char* name :
+         {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "radius", "disp_x", "disp_y", "disp_z",
+          "list_start", "list_neighbours", "list_image_pairs"})
         links.push_back(std::string("checkpoint/") + name);
     for (std::string_view name : kObservableNames) {
         links.push_back("observables/" + std::string(name));
@@ -420,13 +423,19 @@ TEST_F(RunFileTest, AFailedWriteKeepsTheOldFileAndLeavesNoTemporaryFile) {
     RunFile::write(path, someParameters(), run.series, &run.snapshot);
     const std::string before = fileBytes(path);
 
-    RunParameters repeated = someParameters();
-    repeated.values.emplace_back("n", std::int64_t{512});
-    try {
-        RunFile::write(path, repeated, run.series, nullptr);
-        ADD_FAILURE() << "a repeated key was written";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.code(), ErrorCode::InvalidInput) << e.what();
+    // Parameters that cannot be stored faithfully are refused before anything is written.
+    std::vector<RunParameters> refused(4, someParameters());
+    refused[0].values.emplace_back("n", std::int64_t{512});
+    refused[1].values.emplace_back("", std::int64_t{1});
+    refused[2].values.emplace_back("note", std::string("a\0b", 3));
+    refused[3].values.emplace_back("note", std::string(RunFile::kMaxParameterBytes + 1, 'x'));
+    for (std::size_t i = 0; i < refused.size(); ++i) {
+        try {
+            RunFile::write(path, refused[i], run.series, nullptr);
+            ADD_FAILURE() << "parameter set " << i << " was written";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::InvalidInput) << e.what();
+        }
     }
     EXPECT_EQ(fileBytes(path), before);
     EXPECT_EQ(directoryEntries(m_dir), std::vector<std::string>{"task.h5"});
