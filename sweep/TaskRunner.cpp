@@ -50,6 +50,13 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         std::unique_ptr<Simulation> sim;
         TimeSeries series;
         std::error_code ec;
+        // A process killed while writing leaves "<file>.tmp.<pid>"; only this task writes here (the
+        // database lock keeps other processes out), so any such file is stale.
+        const std::string stale_prefix = run_file.filename().string() + ".tmp.";
+        if (std::filesystem::is_directory(run_file.parent_path(), ec))
+            for (const auto& entry : std::filesystem::directory_iterator(run_file.parent_path(), ec))
+                if (entry.path().filename().string().rfind(stale_prefix, 0) == 0)
+                    std::filesystem::remove(entry.path(), ec);
         if (std::filesystem::exists(run_file, ec)) {
             // A run file from an interrupted run: continue from its checkpoint if it is this task's.
             try {

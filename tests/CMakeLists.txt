@@ -11,7 +11,7 @@ add_executable(engine_tests
 target_link_libraries(engine_tests PRIVATE jamsweep_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(cli_tests cli/SimulateCommandTest.cpp)
+add_executable(cli_tests cli/SimulateCommandTest.cpp cli/CampaignCommandsTest.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
 add_dependencies(cli_tests jamsweep)

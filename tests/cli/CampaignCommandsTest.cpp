@@ -1,0 +1,151 @@
+// run, status and query as a user meets them: refusals that write nothing, and query's formats.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+    int exit_code = -1;
+    std::string out;
+};
+
+Outcome sh(const std::string& args) {
+    const std::string cmd = std::string(JAMSWEEP_BINARY) + " " + args + " 2>&1";
+    Outcome o;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (p && std::fgets(buf.data(), buf.size(), p)) o.out += buf.data();
+    const int status = p ? pclose(p) : -1;
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return o;
+}
+
+fs::path freshDir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("jamsweep-cli-" + name + "-" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+const char* kSmall = R"toml(
+[campaign]
+name = "small"
+[model]
+n = 256
+[run]
+equilibrate_strain = 0.2
+production_strain = 0.6
+[grid]
+nu = [0.60, 0.64]
+gamma = [5e-2, 2e-2]
+)toml";
+
+// One small campaign run once and shared by the query tests.
+const fs::path& smallCampaign() {
+    static const fs::path dir = [] {
+        const fs::path d = freshDir("small");
+        std::ofstream(d / "small.toml") << kSmall;
+        const Outcome o = sh("run " + (d / "small.toml").string() + " --threads 2");
+        EXPECT_EQ(o.exit_code, 0) << o.out;
+        EXPECT_NE(o.out.find("sweep efficiency"), std::string::npos) << o.out;
+        return d;
+    }();
+    return dir;
+}
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+} // namespace
+
+TEST(RunCommand, BadCampaignFilesAreRefusedWithExitCode2AndWriteNothing) {
+    const fs::path d = freshDir("bad");
+    const std::pair<const char*, const char*> cases[] = {
+        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\n[grid]\nnu = [0.6]\ngamma = [0]\n", "grid.gamma"},
+        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\nbogus = 1\n[grid]\nnu = [0.6]\ngamma = [1e-2]\n", "run.bogus"},
+        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\n[grid]\nnu = []\ngamma = [1e-2]\n", "grid.nu"},
+        {"[campaign\nname = \"x\"\n", "syntax"},
+        {"[campaign]\nname = \"x\"\n[model]\nlaw = \"hooke\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\n[grid]\nnu = [0.6]\ngamma = [1e-2]\n", "model.law"},
+    };
+    for (const auto& [text, key] : cases) {
+        std::ofstream(d / "bad.toml") << text;
+        const Outcome o = sh("run " + (d / "bad.toml").string());
+        EXPECT_EQ(o.exit_code, 2) << o.out;
+        EXPECT_EQ(lines(o.out), 1) << o.out;
+        EXPECT_NE(o.out.find(key), std::string::npos) << o.out;
+        EXPECT_FALSE(fs::exists(d / "x.sqlite")) << "nothing may be written";
+        EXPECT_FALSE(fs::exists(d / "x.runs"));
+    }
+    const Outcome missing = sh("run " + (d / "nope.toml").string());
+    EXPECT_EQ(missing.exit_code, 2) << missing.out;
+}
+
+TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
+    const fs::path d = freshDir("notdb");
+    std::ofstream(d / "c.toml") << kSmall;
+    std::ofstream(d / "precious.txt") << "my thesis\n";
+    const Outcome o = sh("run " + (d / "c.toml").string() + " --db " + (d / "precious.txt").string());
+    EXPECT_NE(o.exit_code, 0);
+    EXPECT_NE(o.out.find("not a jamsweep database"), std::string::npos) << o.out;
+    std::ifstream in(d / "precious.txt");
+    std::string content((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(content, "my thesis\n");
+}
+
+TEST(QueryCommand, CsvHasTheResultsColumnsAndFullPrecision) {
+    const fs::path db = smallCampaign() / "small.sqlite";
+    const Outcome o = sh("query " + db.string() + " --format csv");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_EQ(lines(o.out), 5) << o.out; // header and four tasks
+    EXPECT_EQ(o.out.rfind("campaign,law,n,eta,dt,nu,gamma,seed,sigma,sigma_err,pi,pi_err,temperature,"
+                          "temperature_err,coordination,coordination_err,strain",
+                          0),
+              0u)
+        << o.out;
+    EXPECT_NE(o.out.find("0.050000000000000003"), std::string::npos) << "dt with 17 digits";
+}
+
+TEST(QueryCommand, FiltersAndJson) {
+    const fs::path db = smallCampaign() / "small.sqlite";
+    const Outcome o = sh("query " + db.string() + " --format json --nu-min 0.62 --gamma-max 0.03");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_EQ(o.out.front(), '[');
+    EXPECT_NE(o.out.find("\"nu\": 0.64000000000000001"), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find("\"nu\": 0.59999999999999998"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("\"gamma\": 0.02"), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find("\"gamma\": 0.050000000000000003"), std::string::npos) << o.out;
+    const Outcome none = sh("query " + db.string() + " --format json --law hertz");
+    EXPECT_EQ(none.out, "[]\n");
+}
+
+TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
+    const fs::path db = smallCampaign() / "small.sqlite";
+    const auto before = fs::last_write_time(db);
+    const Outcome sel = sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"");
+    EXPECT_EQ(sel.out, "n\n4\n");
+    const Outcome del = sh("query " + db.string() + " --sql \"DELETE FROM task_results\"");
+    EXPECT_NE(del.exit_code, 0);
+    EXPECT_EQ(lines(del.out), 1) << del.out;
+    EXPECT_NE(del.out.find("readonly"), std::string::npos) << del.out;
+    EXPECT_EQ(sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"").out, "n\n4\n");
+    EXPECT_EQ(fs::last_write_time(db), before);
+}
+
+TEST(StatusCommand, CountsByStatus) {
+    const Outcome o = sh("status " + (smallCampaign() / "small.toml").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_NE(o.out.find("small"), std::string::npos);
+    EXPECT_NE(o.out.find("       0        0        4        0"), std::string::npos) << o.out;
+}
