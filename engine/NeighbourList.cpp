@@ -15,19 +15,53 @@ double NeighbourList::pairRange2(const ParticleState& s, std::size_t i, std::siz
 
 void NeighbourList::consider(const ParticleState& s, const LeesEdwardsBox& box, std::uint32_t i,
                              std::uint32_t j) {
-    const double raw_x = s.x[i] - s.x[j], raw_y = s.y[i] - s.y[j], raw_z = s.z[i] - s.z[j];
-    double dx = raw_x, dy = raw_y, dz = raw_z, dvx = 0.0;
-    box.minimumImage(dx, dy, dz, dvx);
+    // Nearest image, counting the periodic shifts as it goes. Positions lie within half a skin of
+    // the box, so one shift along z and y is enough; x may need two after the offset.
+    const double lx = box.lx(), ly = box.ly(), lz = box.lz();
+    double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+    int nx = 0, ny = 0, nz = 0;
+    if (dz > 0.5 * lz) {
+        dz -= lz, dx -= box.offset(), nz = 1;
+    } else if (dz < -0.5 * lz) {
+        dz += lz, dx += box.offset(), nz = -1;
+    }
+    while (dx > 0.5 * lx) dx -= lx, ++nx;
+    while (dx < -0.5 * lx) dx += lx, --nx;
+    if (dy > 0.5 * ly) {
+        dy -= ly, ny = 1;
+    } else if (dy < -0.5 * ly) {
+        dy += ly, ny = -1;
+    }
     if (dx * dx + dy * dy + dz * dz >= pairRange2(s, i, j)) return;
-    // The image integers of the nearest image: raw - separation = (nz offset + nx Lx, ny Ly, nz Lz).
-    const int nz = static_cast<int>(std::lround((raw_z - dz) / box.lz()));
-    const int nx = static_cast<int>(std::lround((raw_x - dx - nz * box.offset()) / box.lx()));
-    const int ny = static_cast<int>(std::lround((raw_y - dy) / box.ly()));
     if (nx == 0 && ny == 0 && nz == 0)
         m_neighbours.push_back(j);
     else
         m_image_pairs.push_back({i, j, static_cast<std::int8_t>(nx), static_cast<std::int8_t>(ny),
                                  static_cast<std::int8_t>(nz)});
+}
+
+std::vector<std::uint32_t> NeighbourList::spatialOrder(const ParticleState& s,
+                                                       const LeesEdwardsBox& box) const {
+    const int ncx = static_cast<int>(box.lx() / m_range);
+    const int ncy = static_cast<int>(box.ly() / m_range);
+    const int ncz = static_cast<int>(box.lz() / m_range);
+    if (ncx < 3 || ncy < 3 || ncz < 3) return {};
+    const std::size_t n = s.size();
+    const double wx = box.lx() / ncx, wy = box.ly() / ncy, wz = box.lz() / ncz;
+    const std::size_t ncells = static_cast<std::size_t>(ncx) * ncy * ncz;
+    std::vector<std::uint32_t> cell(n), count(ncells + 1, 0), order(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        double x = s.x[i], y = s.y[i], z = s.z[i], vx = 0.0;
+        box.wrap(x, y, z, vx);
+        const int ix = std::clamp(static_cast<int>(x / wx), 0, ncx - 1);
+        const int iy = std::clamp(static_cast<int>(y / wy), 0, ncy - 1);
+        const int iz = std::clamp(static_cast<int>(z / wz), 0, ncz - 1);
+        cell[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix);
+        ++count[cell[i] + 1];
+    }
+    for (std::size_t c = 0; c < ncells; ++c) count[c + 1] += count[c];
+    for (std::size_t i = 0; i < n; ++i) order[count[cell[i]]++] = static_cast<std::uint32_t>(i);
+    return order;
 }
 
 void NeighbourList::buildBruteForce(const ParticleState& s, const LeesEdwardsBox& box) {

@@ -34,6 +34,9 @@ public:
     // Cell-list build, O(N). Falls back to the O(N^2) search when the box holds fewer than three
     // cells along some axis.
     void build(const ParticleState& s, const LeesEdwardsBox& box);
+    // The particles in cell order (z-major), to reorder them so that neighbours sit close in
+    // memory. Empty when the box is too small for a cell list.
+    std::vector<std::uint32_t> spatialOrder(const ParticleState& s, const LeesEdwardsBox& box) const;
     // The O(N^2) reference search: the oracle for the cell-list build.
     void buildBruteForce(const ParticleState& s, const LeesEdwardsBox& box);
 
@@ -41,8 +44,12 @@ public:
     // separation changes by at most |D_i| + |D_j| + |gamma| * listRange * t, where D is the
     // displacement relative to the streaming flow and t the time since the build.
     bool isValid(double max_peculiar_displacement, double shear_rate, double elapsed) const noexcept {
+        return max_peculiar_displacement < displacementLimit(shear_rate, elapsed);
+    }
+    // The largest |D| for which the list is still valid (negative: rebuild now).
+    double displacementLimit(double shear_rate, double elapsed) const noexcept {
         const double affine = (shear_rate < 0 ? -shear_rate : shear_rate) * m_range * elapsed;
-        return 2.0 * max_peculiar_displacement + affine < m_skin;
+        return 0.5 * (m_skin - affine);
     }
 
     // Pairs inside the box, CSR: the j of particle i are neighbours()[start()[i] .. start()[i+1]).

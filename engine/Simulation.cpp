@@ -31,6 +31,8 @@ Simulation::Simulation(const SimulationConfig& config)
     m_box = LeesEdwardsBox(still.lx(), still.ly(), still.lz(), config.shear_rate);
     m_preparation_s = secondsSince(t0);
     startShear();
+    reorder();
+    m_list.build(m_state, m_box);
     // Start from the streaming profile: the relaxed packing moves affinely.
     for (std::size_t i = 0; i < m_state.size(); ++i) m_state.vx[i] = m_box.streamingVelocity(m_state.z[i]);
     std::visit([&](const auto& law) { computeContactForces<std::decay_t<decltype(law)>, false>(
@@ -97,6 +99,22 @@ SimulationSnapshot Simulation::snapshot() const {
     snap.preparation_s = m_preparation_s;
     snap.stepping_s = m_stepping_s;
     return snap;
+}
+
+// Puts the particles in cell order, so that a particle's neighbours are close to it in memory;
+// large systems would otherwise miss the cache on most pairs. Done at list builds, where the
+// displacements restart from zero anyway.
+void Simulation::reorder() {
+    const std::vector<std::uint32_t> order = m_list.spatialOrder(m_state, m_box);
+    if (order.empty()) return;
+    auto permute = [&](auto& v) {
+        auto copy = v;
+        for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+    };
+    ParticleState& s = m_state;
+    for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.radius, &m_ux, &m_uy, &m_uz})
+        permute(*v);
+    permute(s.id);
 }
 
 void Simulation::startShear() {
@@ -167,29 +185,37 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
 
     for (std::uint64_t k = 0; k < steps; ++k) {
         m_box.advance(dt);
-        double max_disp2 = 0.0, max_jump2 = 0.0;
-        bool jumped = false;
+        m_since_build += dt;
+        // The list holds while every displacement since the build is below this (NaN fails too).
+        const double limit = m_list.displacementLimit(shear, m_since_build);
+        const double limit2 = limit > 0.0 ? limit * limit : -1.0;
+        // Counts rather than maxima, so that the compiler can vectorise the loop.
+        std::int64_t over = 0, jumped = 0;
         for (std::size_t i = 0; i < n; ++i) {
             vx[i] += half_dt * fx[i], vy[i] += half_dt * fy[i], vz[i] += half_dt * fz[i];
             const double ddx = vx[i] * dt, ddy = vy[i] * dt, ddz = vz[i] * dt;
             // displacement relative to the flow, with the streaming velocity at mid-step
             const double jx = ddx - shear * (z[i] + 0.5 * ddz - half_lz) * dt;
             px[i] += jx, py[i] += ddy, pz[i] += ddz;
-            const double jump2 = jx * jx + ddy * ddy + ddz * ddz;
-            jumped |= !(jump2 <= max_step2); // also catches NaN
-            max_jump2 = std::max(max_jump2, jump2);
-            max_disp2 = std::max(max_disp2, px[i] * px[i] + py[i] * py[i] + pz[i] * pz[i]);
+            jumped += !(jx * jx + ddy * ddy + ddz * ddz <= max_step2);
+            over += !(px[i] * px[i] + py[i] * py[i] + pz[i] * pz[i] < limit2);
             // not wrapped: positions return to the box at the next list build
             x[i] += ddx, y[i] += ddy, z[i] += ddz;
             ux[i] = vx[i] + half_dt * fx[i], uy[i] = vy[i] + half_dt * fy[i];
             uz[i] = vz[i] + half_dt * fz[i];
         }
-        if (jumped)
+        if (jumped > 0) {
+            double max_jump2 = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const double jz = vz[i] * dt, jy = vy[i] * dt;
+                const double jx = vx[i] * dt - shear * (z[i] - 0.5 * jz - half_lz) * dt;
+                max_jump2 = std::max(max_jump2, jx * jx + jy * jy + jz * jz);
+            }
             blewUp("a particle moved " + std::to_string(std::sqrt(max_jump2)) +
                        " a in one step, more than half the skin (dt too large?)",
                    m_step + 1);
-        m_since_build += dt;
-        if (!m_list.isValid(std::sqrt(max_disp2), shear, m_since_build)) {
+        }
+        if (over > 0) {
             for (std::size_t i = 0; i < n; ++i)
                 if (!std::isfinite(x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i]))
                     blewUp("particle " + std::to_string(i) + " has a non-finite position or velocity",
@@ -199,6 +225,7 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
                 m_box.wrap(x[i], y[i], z[i], vx[i]);
                 ux[i] += vx[i] - before; // the Lees-Edwards velocity jump, if it crossed z
             }
+            reorder();
             m_list.build(s, m_box);
             std::fill(m_dx.begin(), m_dx.end(), 0.0);
             std::fill(m_dy.begin(), m_dy.end(), 0.0);

@@ -70,6 +70,7 @@ public:
 
 private:
     void startShear();
+    void reorder();
     template <class Law>
     void advanceWith(const Law& law, std::uint64_t steps, const SampleSink& sink);
 

@@ -255,7 +255,7 @@ constexpr const char* kPreparationIterations = "preparation_iterations";
 
 // A member added to the snapshot (or the report or a level) must be added to the tables above,
 // to the level record and to docs/runfile.md; these catch the change at compile time.
-static_assert(sizeof(ParticleState) == 10 * sizeof(DoubleArray));
+static_assert(sizeof(ParticleState) == 10 * sizeof(DoubleArray) + sizeof(IndexArray)); // + id
 static_assert(sizeof(RelaxationReport) == 8 + 2 * sizeof(double)); // the int is padded to 8
 static_assert(sizeof(BlockingAccumulator::Level) == 5 * sizeof(double));
 static_assert(sizeof(SimulationSnapshot) ==
@@ -408,6 +408,7 @@ void writeCheckpoint(hid_t file, const SimulationSnapshot& snap) {
     const hid_t g = group.id();
     for (const auto& [name, member] : kParticleArrays)
         writeDataset(g, name, snap.state.*member, std::string("/checkpoint/") + name);
+    writeDataset(g, "id", snap.state.id, "/checkpoint/id");
     for (const auto& [name, member] : kDispArrays)
         writeDataset(g, name, snap.*member, std::string("/checkpoint/") + name);
     for (const auto& [name, member] : kListArrays)
@@ -718,6 +719,7 @@ SimulationSnapshot readCheckpoint(hid_t file) {
     SimulationSnapshot snap;
     for (const auto& [name, member] : kParticleArrays)
         snap.state.*member = readDataset<double>(g, name, std::string("/checkpoint/") + name);
+    snap.state.id = readDataset<std::uint32_t>(g, "id", "/checkpoint/id");
     for (const auto& [name, member] : kDispArrays)
         snap.*member = readDataset<double>(g, name, std::string("/checkpoint/") + name);
     for (const auto& [name, member] : kListArrays)
@@ -736,6 +738,7 @@ SimulationSnapshot readCheckpoint(hid_t file) {
     }
     // The engine checks the sizes against its task; here only that the arrays agree.
     const std::size_t n = snap.state.size();
+    if (snap.state.id.size() != n) throw Failure("/checkpoint/id and /checkpoint/x differ in length");
     for (const auto& [name, member] : kParticleArrays)
         if ((snap.state.*member).size() != n)
             throw Failure(std::string("/checkpoint/") + name +

@@ -29,7 +29,9 @@ Collision collide(ContactLawKind law, double eta, double radius, double speed, d
     for (int k = 0; k < 10'000'000; ++k) {
         sim.advance(1);
         const ParticleState& s = sim.state();
-        const double gap = (s.x[1] - s.x[0]) - (s.radius[0] + s.radius[1]);
+        // the engine may reorder particles in memory: find them by their original index
+        const std::size_t a = s.indexOf(0), b = s.indexOf(1);
+        const double gap = (s.x[b] - s.x[a]) - (s.radius[a] + s.radius[b]);
         if (gap < 0.0) {
             touched = true;
             ++in_contact;
@@ -39,7 +41,7 @@ Collision collide(ContactLawKind law, double eta, double radius, double speed, d
     }
     const ParticleState& s = sim.state();
     out.duration = static_cast<double>(in_contact) * dt;
-    out.restitution = (s.vx[1] - s.vx[0]) / speed;
+    out.restitution = (s.vx[s.indexOf(1)] - s.vx[s.indexOf(0)]) / speed;
     return out;
 }
 

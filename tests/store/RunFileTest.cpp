@@ -60,6 +60,7 @@ bool sameLevels(const std::vector<BlockingAccumulator::Level>& a,
     check(sameBits(a.state.fy, b.state.fy), "fy");
     check(sameBits(a.state.fz, b.state.fz), "fz");
     check(sameBits(a.state.radius, b.state.radius), "radius");
+    check(sameBits(a.state.id, b.state.id), "id");
     check(sameBits(a.lx, b.lx), "lx");
     check(sameBits(a.ly, b.ly), "ly");
     check(sameBits(a.lz, b.lz), "lz");
