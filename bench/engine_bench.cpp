@@ -24,10 +24,14 @@ int main(int argc, char** argv) {
     double warmup_strain = 0.5;
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
-        if (a == "--n") c.n = std::strtoull(argv[i + 1], nullptr, 10);
-        else if (a == "--steps") steps = std::strtoull(argv[i + 1], nullptr, 10);
-        else if (a == "--warmup-strain") warmup_strain = std::atof(argv[i + 1]);
-        else if (a == "--skin") c.skin = std::atof(argv[i + 1]);
+        if (a == "--n")
+            c.n = std::strtoull(argv[i + 1], nullptr, 10);
+        else if (a == "--steps")
+            steps = std::strtoull(argv[i + 1], nullptr, 10);
+        else if (a == "--warmup-strain")
+            warmup_strain = std::atof(argv[i + 1]);
+        else if (a == "--skin")
+            c.skin = std::atof(argv[i + 1]);
         else {
             std::fprintf(stderr, "engine_bench: unknown option %s\n", argv[i]);
             return 2;
@@ -40,7 +44,8 @@ int main(int argc, char** argv) {
         const std::uint64_t builds0 = sim.neighbourList().builds();
         const auto t0 = std::chrono::steady_clock::now();
         sim.advance(steps);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double done = static_cast<double>(sim.step() - warm);
         rusage ru{};
         getrusage(RUSAGE_SELF, &ru);

@@ -32,44 +32,54 @@ struct Cell {
 std::string csvQuote(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    for (char c : s)
+        q += c == '"' ? std::string("\"\"") : std::string(1, c);
     return q + "\"";
 }
 
 std::string text(const Cell& c, bool full_precision) {
     switch (c.type) {
-    case SQLITE_NULL: return "";
-    case SQLITE_INTEGER: return std::to_string(c.i);
+    case SQLITE_NULL:
+        return "";
+    case SQLITE_INTEGER:
+        return std::to_string(c.i);
     case SQLITE_FLOAT: {
         if (full_precision) return formatDouble(c.d);
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.6g", c.d);
         return buf;
     }
-    default: return c.s;
+    default:
+        return c.s;
     }
 }
 
 void print(sql::Statement& st, const std::string& format) {
     const int ncol = st.columnCount();
     std::vector<std::string> names;
-    for (int i = 0; i < ncol; ++i) names.push_back(st.columnName(i));
+    for (int i = 0; i < ncol; ++i)
+        names.push_back(st.columnName(i));
     std::vector<std::vector<Cell>> rows;
     while (st.step()) {
         std::vector<Cell> row(ncol);
         for (int i = 0; i < ncol; ++i) {
             row[i].type = st.columnType(i);
-            if (row[i].type == SQLITE_FLOAT) row[i].d = st.getDouble(i);
-            else if (row[i].type == SQLITE_INTEGER) row[i].i = st.getInt(i);
-            else if (row[i].type != SQLITE_NULL) row[i].s = st.getText(i);
+            if (row[i].type == SQLITE_FLOAT)
+                row[i].d = st.getDouble(i);
+            else if (row[i].type == SQLITE_INTEGER)
+                row[i].i = st.getInt(i);
+            else if (row[i].type != SQLITE_NULL)
+                row[i].s = st.getText(i);
         }
         rows.push_back(std::move(row));
     }
     if (format == "csv") {
-        for (int i = 0; i < ncol; ++i) std::printf("%s%s", i ? "," : "", csvQuote(names[i]).c_str());
+        for (int i = 0; i < ncol; ++i)
+            std::printf("%s%s", i ? "," : "", csvQuote(names[i]).c_str());
         std::printf("\n");
         for (const auto& row : rows) {
-            for (int i = 0; i < ncol; ++i) std::printf("%s%s", i ? "," : "", csvQuote(text(row[i], true)).c_str());
+            for (int i = 0; i < ncol; ++i)
+                std::printf("%s%s", i ? "," : "", csvQuote(text(row[i], true)).c_str());
             std::printf("\n");
         }
     } else if (format == "json") {
@@ -78,24 +88,32 @@ void print(sql::Statement& st, const std::string& format) {
             JsonObject j;
             for (int i = 0; i < ncol; ++i) {
                 const Cell& c = rows[r][i];
-                if (c.type == SQLITE_FLOAT) j.add(names[i], c.d);
-                else if (c.type == SQLITE_INTEGER) j.add(names[i], static_cast<double>(c.i));
-                else if (c.type == SQLITE_NULL) j.add(names[i], std::numeric_limits<double>::quiet_NaN());
-                else j.add(names[i], c.s);
+                if (c.type == SQLITE_FLOAT)
+                    j.add(names[i], c.d);
+                else if (c.type == SQLITE_INTEGER)
+                    j.add(names[i], static_cast<double>(c.i));
+                else if (c.type == SQLITE_NULL)
+                    j.add(names[i], std::numeric_limits<double>::quiet_NaN());
+                else
+                    j.add(names[i], c.s);
             }
             std::printf("%s\n%s", r ? "," : "", j.str().c_str());
         }
         std::printf("%s]\n", rows.empty() ? "" : "\n");
     } else {
         std::vector<std::size_t> width(ncol);
-        for (int i = 0; i < ncol; ++i) width[i] = names[i].size();
+        for (int i = 0; i < ncol; ++i)
+            width[i] = names[i].size();
         for (const auto& row : rows)
-            for (int i = 0; i < ncol; ++i) width[i] = std::max(width[i], text(row[i], false).size());
-        for (int i = 0; i < ncol; ++i) std::printf("%s%-*s", i ? "  " : "", static_cast<int>(width[i]), names[i].c_str());
+            for (int i = 0; i < ncol; ++i)
+                width[i] = std::max(width[i], text(row[i], false).size());
+        for (int i = 0; i < ncol; ++i)
+            std::printf("%s%-*s", i ? "  " : "", static_cast<int>(width[i]), names[i].c_str());
         std::printf("\n");
         for (const auto& row : rows) {
             for (int i = 0; i < ncol; ++i)
-                std::printf("%s%-*s", i ? "  " : "", static_cast<int>(width[i]), text(row[i], false).c_str());
+                std::printf("%s%-*s", i ? "  " : "", static_cast<int>(width[i]),
+                            text(row[i], false).c_str());
             std::printf("\n");
         }
     }
@@ -126,17 +144,20 @@ void addQueryCommand(CLI::App& app) {
             return;
         }
         std::string where;
-        auto add = [&](const std::string& clause) { where += (where.empty() ? " WHERE " : " AND ") + clause; };
+        auto add = [&](const std::string& clause) {
+            where += (where.empty() ? " WHERE " : " AND ") + clause;
+        };
         if (!opt->campaign.empty()) add("campaign = ?1");
         if (!opt->law.empty()) add("law = ?2");
         if (opt->nu_min) add("nu >= ?3");
         if (opt->nu_max) add("nu <= ?4");
         if (opt->gamma_min) add("gamma >= ?5");
         if (opt->gamma_max) add("gamma <= ?6");
-        auto st = store.database().prepare(
-            "SELECT campaign, law, n, eta, dt, nu, gamma, seed, sigma, sigma_err, pi, pi_err, temperature, "
-            "temperature_err, coordination, coordination_err, strain, inertial_number, friction FROM results" +
-            where + " ORDER BY campaign, law, nu, gamma, seed");
+        auto st = store.database().prepare("SELECT campaign, law, n, eta, dt, nu, gamma, seed, "
+                                           "sigma, sigma_err, pi, pi_err, temperature, "
+                                           "temperature_err, coordination, coordination_err, "
+                                           "strain, inertial_number, friction FROM results" +
+                                           where + " ORDER BY campaign, law, nu, gamma, seed");
         if (!opt->campaign.empty()) st.bind(1, opt->campaign);
         if (!opt->law.empty()) st.bind(2, opt->law);
         if (opt->nu_min) st.bind(3, *opt->nu_min);

@@ -41,13 +41,14 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
     int exit_code = 0;
     for (Campaign campaign : campaigns) {
         if (opt.max_attempts > 0) campaign.max_attempts = opt.max_attempts;
-        if (opt.checkpoint_interval_s > 0) campaign.checkpoint_interval_s = opt.checkpoint_interval_s;
+        if (opt.checkpoint_interval_s > 0)
+            campaign.checkpoint_interval_s = opt.checkpoint_interval_s;
         const PreparedCampaign prepared = prepareCampaign(store, campaign);
-        std::printf("campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
-                    "from an interrupted process, %zu retried); database %s\n",
-                    campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
-                    prepared.open.size(), prepared.interrupted_reset, prepared.retried,
-                    db_path.c_str());
+        std::printf(
+            "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
+            "from an interrupted process, %zu retried); database %s\n",
+            campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
+            prepared.open.size(), prepared.interrupted_reset, prepared.retried, db_path.c_str());
         if (prepared.open.empty()) continue;
         SweepOptions so;
         so.threads = opt.threads;
@@ -85,10 +86,12 @@ void addRunCommands(CLI::App& app, int& exit_code) {
         cmd->add_option(resume ? "target" : "file", opt->target,
                         resume ? "Campaign file (.toml) or database" : "Campaign file (.toml)")
             ->required();
-        cmd->add_option("--db", opt->db, "Results database (default: <campaign name>.sqlite beside the file)");
+        cmd->add_option("--db", opt->db,
+                        "Results database (default: <campaign name>.sqlite beside the file)");
         cmd->add_option("--threads", opt->threads, "Worker threads (default: all cores)")
             ->check(CLI::PositiveNumber);
-        cmd->add_option("--max-attempts", opt->max_attempts, "Attempts per task (overrides run.max_attempts)")
+        cmd->add_option("--max-attempts", opt->max_attempts,
+                        "Attempts per task (overrides run.max_attempts)")
             ->check(CLI::PositiveNumber);
         cmd->add_option("--checkpoint-interval", opt->checkpoint_interval_s,
                         "Seconds between checkpoints (overrides run.checkpoint_interval_s)")
@@ -96,9 +99,11 @@ void addRunCommands(CLI::App& app, int& exit_code) {
         cmd->callback([opt, &exit_code, resume]() {
             if (isCampaignFile(opt->target) || !resume) {
                 const Campaign c = loadCampaign(opt->target);
-                const std::filesystem::path db = opt->db.empty() ? defaultDatabasePath(c) : std::filesystem::path(opt->db);
-                exit_code = runCampaigns({c}, db, *opt, "jamsweep resume " + opt->target +
-                                                            (opt->db.empty() ? "" : " --db " + opt->db));
+                const std::filesystem::path db =
+                    opt->db.empty() ? defaultDatabasePath(c) : std::filesystem::path(opt->db);
+                exit_code = runCampaigns({c}, db, *opt,
+                                         "jamsweep resume " + opt->target +
+                                             (opt->db.empty() ? "" : " --db " + opt->db));
                 return;
             }
             // A database: resume every campaign stored in it, from the text it was run with.
@@ -106,13 +111,15 @@ void addRunCommands(CLI::App& app, int& exit_code) {
             {
                 ResultStore store = ResultStore::openForReading(opt->target);
                 for (const StoredCampaign& sc : store.campaigns()) {
-                    Campaign c = parseCampaign(sc.text, sc.file_path.empty() ? sc.name : sc.file_path);
+                    Campaign c =
+                        parseCampaign(sc.text, sc.file_path.empty() ? sc.name : sc.file_path);
                     c.path = sc.file_path;
                     campaigns.push_back(std::move(c));
                 }
             }
             if (campaigns.empty()) throwInvalid(opt->target + ": the database holds no campaign");
-            exit_code = runCampaigns(campaigns, opt->target, *opt, "jamsweep resume " + opt->target);
+            exit_code =
+                runCampaigns(campaigns, opt->target, *opt, "jamsweep resume " + opt->target);
         });
     }
 }

@@ -21,30 +21,39 @@ struct SimulateOptions {
     bool json = false;
 };
 
-std::string g17(double v) { return formatDouble(v); }
+std::string g17(double v) {
+    return formatDouble(v);
+}
 
 void printText(const SimulationConfig& c, const SimulationResult& r) {
-    std::printf("jamsweep simulate: law %s, N = %zu, nu = %s, Gamma = %s, eta = %s, dt = %s, seed %llu\n",
-                std::string(lawName(c.law)).c_str(), c.n, g17(c.nu).c_str(), g17(c.shear_rate).c_str(),
-                g17(c.eta).c_str(), g17(r.dt).c_str(), static_cast<unsigned long long>(c.seed));
+    std::printf(
+        "jamsweep simulate: law %s, N = %zu, nu = %s, Gamma = %s, eta = %s, dt = %s, seed %llu\n",
+        std::string(lawName(c.law)).c_str(), c.n, g17(c.nu).c_str(), g17(c.shear_rate).c_str(),
+        g17(c.eta).c_str(), g17(r.dt).c_str(), static_cast<unsigned long long>(c.seed));
     struct Row {
         const char* label;
         Observable o;
     };
-    const Row rows[] = {{"Sigma", kSigma},          {"Pi", kPi},
-                        {"T", kTemperature},        {"Z", kCoordination},
-                        {"pressure", kPressure},    {"N1", kN1},
-                        {"N2", kN2},                {"dissipation", kDissipation},
+    const Row rows[] = {{"Sigma", kSigma},
+                        {"Pi", kPi},
+                        {"T", kTemperature},
+                        {"Z", kCoordination},
+                        {"pressure", kPressure},
+                        {"N1", kN1},
+                        {"N2", kN2},
+                        {"dissipation", kDissipation},
                         {"elastic energy", kElasticEnergy}};
     std::printf("  %-15s %-25s %-25s %s\n", "observable", "mean", "standard error", "n_eff");
     for (const Row& row : rows) {
         const Estimate& e = r[row.o];
-        std::printf("  %-15s %-25s %-25s %.0f%s\n", row.label, g17(e.mean).c_str(), g17(e.error).c_str(),
-                    e.effective_samples, e.converged ? "" : "  (error not converged: a bound)");
+        std::printf("  %-15s %-25s %-25s %.0f%s\n", row.label, g17(e.mean).c_str(),
+                    g17(e.error).c_str(), e.effective_samples,
+                    e.converged ? "" : "  (error not converged: a bound)");
     }
     std::printf("  Sigma*Gamma = %s (balances the dissipation in steady state)\n",
                 g17(r[kSigma].mean * c.shear_rate).c_str());
-    std::printf("  strain %s averaged after %s of equilibration; %llu steps, %llu samples, %llu list builds\n",
+    std::printf("  strain %s averaged after %s of equilibration; %llu steps, %llu samples, %llu "
+                "list builds\n",
                 g17(r.strain).c_str(), g17(c.equilibrate_strain).c_str(),
                 static_cast<unsigned long long>(r.steps),
                 static_cast<unsigned long long>(r[kSigma].samples),
@@ -68,7 +77,8 @@ void printJson(const SimulationConfig& c, const SimulationResult& r) {
     j.add("elastic_energy", r[kElasticEnergy].mean);
     j.add("sigma_neff", r[kSigma].effective_samples).add("pi_neff", r[kPi].effective_samples);
     bool converged = true;
-    for (const Estimate& e : r.estimates) converged = converged && e.converged;
+    for (const Estimate& e : r.estimates)
+        converged = converged && e.converged;
     j.add("errors_converged", converged);
     j.add("law", lawName(c.law)).add("n", static_cast<std::uint64_t>(c.n)).add("nu", c.nu);
     j.add("gamma", c.shear_rate).add("eta", c.eta).add("dt", r.dt).add("seed", c.seed);
@@ -84,20 +94,27 @@ void addSimulateCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("simulate", "Run one constant-volume sheared point");
     SimulationConfig& c = opt->config;
     cmd->add_option("--nu", c.nu, "Volume fraction nu")->required();
-    cmd->add_option("--gamma", c.shear_rate, "Dimensionless shear rate Gamma = gamma sqrt(m/k)")->required();
-    cmd->add_option("--n", opt->n, "Number of particles, a positive multiple of 4")->capture_default_str();
-    cmd->add_option("--law", opt->law, "Contact law: linear, hertz or hertz-relative")->capture_default_str();
-    cmd->add_option("--eta", c.eta, "Damping input, eta/sqrt(k m) for the linear law")->capture_default_str();
-    cmd->add_option("--dt", opt->dt, "Time step in sqrt(m/k) (default: the law's, see docs/timestep.md)");
+    cmd->add_option("--gamma", c.shear_rate, "Dimensionless shear rate Gamma = gamma sqrt(m/k)")
+        ->required();
+    cmd->add_option("--n", opt->n, "Number of particles, a positive multiple of 4")
+        ->capture_default_str();
+    cmd->add_option("--law", opt->law, "Contact law: linear, hertz or hertz-relative")
+        ->capture_default_str();
+    cmd->add_option("--eta", c.eta, "Damping input, eta/sqrt(k m) for the linear law")
+        ->capture_default_str();
+    cmd->add_option("--dt", opt->dt,
+                    "Time step in sqrt(m/k) (default: the law's, see docs/timestep.md)");
     cmd->add_option("--seed", c.seed, "Seed of the random packing")->capture_default_str();
     cmd->add_option("--equil-strain", c.equilibrate_strain, "Strain discarded before averaging")
         ->capture_default_str();
-    cmd->add_option("--prod-strain", c.production_strain, "Strain averaged over")->capture_default_str();
+    cmd->add_option("--prod-strain", c.production_strain, "Strain averaged over")
+        ->capture_default_str();
     cmd->add_option("--skin", c.skin, "Verlet skin in a")->capture_default_str();
     cmd->add_flag("--json", opt->json, "Print one JSON object");
     cmd->callback([opt]() {
         SimulationConfig config = opt->config;
-        if (opt->n <= 0) throwInvalid("n must be a positive multiple of 4, got " + std::to_string(opt->n));
+        if (opt->n <= 0)
+            throwInvalid("n must be a positive multiple of 4, got " + std::to_string(opt->n));
         config.n = static_cast<std::size_t>(opt->n);
         config.law = parseLaw(opt->law);
         if (opt->dt_given) config.dt = opt->dt;

@@ -22,20 +22,25 @@ void addStatusCommand(CLI::App& app) {
     cmd->callback([target, db, threads]() {
         const std::filesystem::path path = resolveDatabase(*target, *db);
         ResultStore store = ResultStore::openForReading(path);
-        const int cores = *threads > 0 ? *threads : std::max(1u, std::thread::hardware_concurrency());
-        std::printf("%-24s %8s %8s %8s %8s %12s\n", "campaign", "pending", "running", "done", "failed", "ETA");
+        const int cores =
+            *threads > 0 ? *threads : std::max(1u, std::thread::hardware_concurrency());
+        std::printf("%-24s %8s %8s %8s %8s %12s\n", "campaign", "pending", "running", "done",
+                    "failed", "ETA");
         for (const CampaignStatus& s : store.status()) {
             // Rate from this campaign's finished tasks, in particle-steps per core-second.
             const double rate = s.done_wall_s > 0 ? s.done_cost / s.done_wall_s : 0.0;
             const double open = static_cast<double>(s.pending + s.running);
-            const std::string eta = open == 0 ? "-" : rate > 0 ? formatDuration(s.remaining_cost / rate / cores) : "?";
+            const std::string eta = open == 0  ? "-"
+                                    : rate > 0 ? formatDuration(s.remaining_cost / rate / cores)
+                                               : "?";
             std::printf("%-24s %8lld %8lld %8lld %8lld %12s\n", s.name.c_str(),
                         static_cast<long long>(s.pending), static_cast<long long>(s.running),
-                        static_cast<long long>(s.done), static_cast<long long>(s.failed), eta.c_str());
+                        static_cast<long long>(s.done), static_cast<long long>(s.failed),
+                        eta.c_str());
         }
-        auto failures = store.database().prepare(
-            "SELECT t.law, t.nu, t.gamma, t.seed, t.error, t.status FROM tasks t WHERE t.error IS NOT NULL "
-            "AND t.status = 'failed' ORDER BY t.id LIMIT 10");
+        auto failures = store.database().prepare("SELECT t.law, t.nu, t.gamma, t.seed, t.error, "
+                                                 "t.status FROM tasks t WHERE t.error IS NOT NULL "
+                                                 "AND t.status = 'failed' ORDER BY t.id LIMIT 10");
         bool header = false;
         while (failures.step()) {
             if (!header) std::printf("\nfailed tasks:\n"), header = true;

@@ -14,7 +14,8 @@ void onSignal(int sig) {
     if (g_stop.load()) _exit(128 + sig);
     g_signal = sig;
     g_stop.store(true);
-    const char msg[] = "\njamsweep: stopping: checkpointing the running tasks (again to quit now)\n";
+    const char msg[] =
+        "\njamsweep: stopping: checkpointing the running tasks (again to quit now)\n";
     [[maybe_unused]] ssize_t w = write(STDERR_FILENO, msg, sizeof msg - 1);
 }
 
@@ -29,6 +30,8 @@ const std::atomic<bool>& installStopHandlers() {
     return g_stop;
 }
 
-int stopSignal() { return g_signal; }
+int stopSignal() {
+    return g_signal;
+}
 
 } // namespace jamsweep::cli

@@ -71,7 +71,8 @@ void computeContactForces(const Law& law, ParticleState& s, const LeesEdwardsBox
     double* __restrict fx = s.fx.data();
     double* __restrict fy = s.fy.data();
     double* __restrict fz = s.fz.data();
-    for (std::size_t i = 0; i < n; ++i) fx[i] = fy[i] = fz[i] = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+        fx[i] = fy[i] = fz[i] = 0.0;
     const double eta = law.eta();
     detail::PairSums acc;
 

@@ -14,13 +14,17 @@ namespace jamsweep {
 
 enum class ContactLawKind { Linear, Hertz, HertzRelative };
 
-using ContactLaw = std::variant<LinearSpringDashpot, HertzSpringDashpot, HertzRelativeSpringDashpot>;
+using ContactLaw =
+    std::variant<LinearSpringDashpot, HertzSpringDashpot, HertzRelativeSpringDashpot>;
 
 inline std::string_view lawName(ContactLawKind kind) {
     switch (kind) {
-    case ContactLawKind::Linear: return "linear";
-    case ContactLawKind::Hertz: return "hertz";
-    case ContactLawKind::HertzRelative: return "hertz-relative";
+    case ContactLawKind::Linear:
+        return "linear";
+    case ContactLawKind::Hertz:
+        return "hertz";
+    case ContactLawKind::HertzRelative:
+        return "hertz-relative";
     }
     return "?";
 }
@@ -36,9 +40,12 @@ inline ContactLawKind parseLaw(std::string_view name) {
 // Stiffness is the unit of force in every law (k = k'' = k' = 1); eta is the damping input.
 inline ContactLaw makeContactLaw(ContactLawKind kind, double eta) {
     switch (kind) {
-    case ContactLawKind::Linear: return LinearSpringDashpot({1.0, eta});
-    case ContactLawKind::Hertz: return HertzSpringDashpot({1.0, eta});
-    case ContactLawKind::HertzRelative: return HertzRelativeSpringDashpot({1.0, eta});
+    case ContactLawKind::Linear:
+        return LinearSpringDashpot({1.0, eta});
+    case ContactLawKind::Hertz:
+        return HertzSpringDashpot({1.0, eta});
+    case ContactLawKind::HertzRelative:
+        return HertzRelativeSpringDashpot({1.0, eta});
     }
     throw Error(ErrorCode::Internal, "bad contact law kind");
 }

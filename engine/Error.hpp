@@ -7,10 +7,10 @@
 namespace jamsweep {
 
 enum class ErrorCode {
-    InvalidInput = 2,  // bad argument or campaign value: nothing was run
-    RunFailed = 3,     // a simulation blew up (NaN, escaped particle): never averaged
-    Storage = 4,       // database or file trouble
-    Internal = 1,      // a broken invariant
+    InvalidInput = 2, // bad argument or campaign value: nothing was run
+    RunFailed = 3,    // a simulation blew up (NaN, escaped particle): never averaged
+    Storage = 4,      // database or file trouble
+    Internal = 1,     // a broken invariant
 };
 
 class Error : public std::runtime_error {

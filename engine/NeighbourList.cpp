@@ -5,7 +5,6 @@
 
 namespace jamsweep {
 
-
 // Each pair is listed within its own contact distance plus the skin: in the four-size mixture
 // that lists about half as many pairs as one range for all.
 double NeighbourList::pairRange2(const ParticleState& s, std::size_t i, std::size_t j) const {
@@ -25,8 +24,10 @@ void NeighbourList::consider(const ParticleState& s, const LeesEdwardsBox& box, 
     } else if (dz < -0.5 * lz) {
         dz += lz, dx += box.offset(), nz = -1;
     }
-    while (dx > 0.5 * lx) dx -= lx, ++nx;
-    while (dx < -0.5 * lx) dx += lx, --nx;
+    while (dx > 0.5 * lx)
+        dx -= lx, ++nx;
+    while (dx < -0.5 * lx)
+        dx += lx, --nx;
     if (dy > 0.5 * ly) {
         dy -= ly, ny = 1;
     } else if (dy < -0.5 * ly) {
@@ -59,8 +60,10 @@ std::vector<std::uint32_t> NeighbourList::spatialOrder(const ParticleState& s,
         cell[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix);
         ++count[cell[i] + 1];
     }
-    for (std::size_t c = 0; c < ncells; ++c) count[c + 1] += count[c];
-    for (std::size_t i = 0; i < n; ++i) order[count[cell[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t c = 0; c < ncells; ++c)
+        count[c + 1] += count[c];
+    for (std::size_t i = 0; i < n; ++i)
+        order[count[cell[i]]++] = static_cast<std::uint32_t>(i);
     return order;
 }
 
@@ -109,7 +112,8 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
         m_cell_of[i] = cellIndex(ix, iy, iz);
         ++m_cell_start[m_cell_of[i] + 1];
     }
-    for (std::size_t c = 0; c < ncells; ++c) m_cell_start[c + 1] += m_cell_start[c];
+    for (std::size_t c = 0; c < ncells; ++c)
+        m_cell_start[c + 1] += m_cell_start[c];
     m_cell_particles.resize(n);
     {
         std::vector<std::uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
@@ -144,9 +148,11 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
                 std::sort(cells.begin(), cells.end());
                 cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
                 m_stencil.insert(m_stencil.end(), cells.begin(), cells.end());
-                m_stencil_start[cellIndex(ix, iy, iz) + 1] = static_cast<std::uint32_t>(cells.size());
+                m_stencil_start[cellIndex(ix, iy, iz) + 1] =
+                    static_cast<std::uint32_t>(cells.size());
             }
-    for (std::size_t c = 0; c < ncells; ++c) m_stencil_start[c + 1] += m_stencil_start[c];
+    for (std::size_t c = 0; c < ncells; ++c)
+        m_stencil_start[c + 1] += m_stencil_start[c];
 
     m_start.assign(n + 1, 0);
     m_neighbours.clear();

@@ -17,7 +17,8 @@
 
 namespace jamsweep {
 
-// A pair that touches through a periodic image: r_j is shifted by (nz offset + nx Lx, ny Ly, nz Lz).
+// A pair that touches through a periodic image: r_j is shifted by (nz offset + nx Lx, ny Ly, nz
+// Lz).
 struct ImagePair {
     std::uint32_t i = 0, j = 0;
     std::int8_t nx = 0, ny = 0, nz = 0;
@@ -26,7 +27,8 @@ struct ImagePair {
 class NeighbourList {
 public:
     NeighbourList() = default;
-    NeighbourList(double max_radius, double skin) : m_skin(skin), m_range(2.0 * max_radius + skin) {}
+    NeighbourList(double max_radius, double skin)
+        : m_skin(skin), m_range(2.0 * max_radius + skin) {}
 
     double skin() const noexcept { return m_skin; }
     double range() const noexcept { return m_range; }
@@ -36,14 +38,16 @@ public:
     void build(const ParticleState& s, const LeesEdwardsBox& box);
     // The particles in cell order (z-major), to reorder them so that neighbours sit close in
     // memory. Empty when the box is too small for a cell list.
-    std::vector<std::uint32_t> spatialOrder(const ParticleState& s, const LeesEdwardsBox& box) const;
+    std::vector<std::uint32_t> spatialOrder(const ParticleState& s,
+                                            const LeesEdwardsBox& box) const;
     // The O(N^2) reference search: the oracle for the cell-list build.
     void buildBruteForce(const ParticleState& s, const LeesEdwardsBox& box);
 
     // The list stays complete while no pair can have closed by more than the skin. A pair's
     // separation changes by at most |D_i| + |D_j| + |gamma| * listRange * t, where D is the
     // displacement relative to the streaming flow and t the time since the build.
-    bool isValid(double max_peculiar_displacement, double shear_rate, double elapsed) const noexcept {
+    bool isValid(double max_peculiar_displacement, double shear_rate,
+                 double elapsed) const noexcept {
         return max_peculiar_displacement < displacementLimit(shear_rate, elapsed);
     }
     // The largest |D| for which the list is still valid (negative: rebuild now).
@@ -83,7 +87,8 @@ public:
 private:
     double pairRange2(const ParticleState& s, std::size_t i, std::size_t j) const;
     // Adds (i, j) if it is within range, to the CSR list or the image list.
-    void consider(const ParticleState& s, const LeesEdwardsBox& box, std::uint32_t i, std::uint32_t j);
+    void consider(const ParticleState& s, const LeesEdwardsBox& box, std::uint32_t i,
+                  std::uint32_t j);
 
     double m_skin = 0.3;
     double m_range = 1.3;

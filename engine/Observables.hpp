@@ -27,8 +27,8 @@ enum Observable : int {
 };
 
 inline constexpr std::array<std::string_view, kObservableCount> kObservableNames = {
-    "sigma", "pi", "pressure", "n1", "n2", "temperature", "coordination", "dissipation",
-    "elastic_energy"};
+    "sigma",        "pi",          "pressure",      "n1", "n2", "temperature",
+    "coordination", "dissipation", "elastic_energy"};
 
 struct Sample {
     std::uint64_t step = 0;
@@ -36,9 +36,8 @@ struct Sample {
     std::array<double, kObservableCount> values{};
 };
 
-inline std::array<double, kObservableCount> measureObservables(const ParticleState& s,
-                                                               const LeesEdwardsBox& box,
-                                                               const ContactSums& sums) {
+inline std::array<double, kObservableCount>
+measureObservables(const ParticleState& s, const LeesEdwardsBox& box, const ContactSums& sums) {
     double kxx = 0, kyy = 0, kzz = 0, kxz = 0;
     const std::size_t n = s.size();
     for (std::size_t i = 0; i < n; ++i) {

@@ -10,15 +10,20 @@
 
 namespace jamsweep {
 
-double mixtureDiameter(std::size_t i) { return 0.7 + 0.1 * static_cast<double>(i % 4); }
+double mixtureDiameter(std::size_t i) {
+    return 0.7 + 0.1 * static_cast<double>(i % 4);
+}
 
 double mixtureSolidVolume(std::size_t n) {
     double v = 0.0;
-    for (std::size_t i = 0; i < n; ++i) v += M_PI / 6.0 * std::pow(mixtureDiameter(i), 3);
+    for (std::size_t i = 0; i < n; ++i)
+        v += M_PI / 6.0 * std::pow(mixtureDiameter(i), 3);
     return v;
 }
 
-double cubeSide(std::size_t n, double nu) { return std::cbrt(mixtureSolidVolume(n) / nu); }
+double cubeSide(std::size_t n, double nu) {
+    return std::cbrt(mixtureSolidVolume(n) / nu);
+}
 
 LeesEdwardsBox placeRandomly(ParticleState& s, std::size_t n, double nu, std::uint64_t seed) {
     const double side = cubeSide(n, nu);
@@ -37,7 +42,8 @@ LeesEdwardsBox placeRandomly(ParticleState& s, std::size_t n, double nu, std::ui
 namespace {
 
 void wrapAll(ParticleState& s, const LeesEdwardsBox& box) {
-    for (std::size_t i = 0; i < s.size(); ++i) box.wrap(s.x[i], s.y[i], s.z[i], s.vx[i]);
+    for (std::size_t i = 0; i < s.size(); ++i)
+        box.wrap(s.x[i], s.y[i], s.z[i], s.vx[i]);
 }
 
 template <class Law>
@@ -52,7 +58,8 @@ RelaxationReport fire(const Law& law, ParticleState& s, const LeesEdwardsBox& bo
     int positive = 0;
 
     double max_radius = 0.0;
-    for (double r : s.radius) max_radius = std::max(max_radius, r);
+    for (double r : s.radius)
+        max_radius = std::max(max_radius, r);
     NeighbourList list(max_radius, 0.3);
     list.build(s, box);
     std::vector<double> x0 = s.x, y0 = s.y, z0 = s.z;
@@ -81,7 +88,8 @@ RelaxationReport fire(const Law& law, ParticleState& s, const LeesEdwardsBox& bo
                 s.vy[i] = (1.0 - alpha) * s.vy[i] + mix * s.fy[i];
                 s.vz[i] = (1.0 - alpha) * s.vz[i] + mix * s.fz[i];
             }
-            if (++positive > kMinPositive) dt = std::min(dt * kIncrease, kDtMax), alpha *= kAlphaShrink;
+            if (++positive > kMinPositive)
+                dt = std::min(dt * kIncrease, kDtMax), alpha *= kAlphaShrink;
         } else {
             positive = 0, dt *= kDecrease, alpha = kAlphaStart;
             std::fill(s.vx.begin(), s.vx.end(), 0.0);

@@ -34,7 +34,9 @@ public:
     void setState(const std::array<std::uint64_t, 4>& s) noexcept { m_s = s; }
 
 private:
-    static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
+    static std::uint64_t rotl(std::uint64_t x, int k) noexcept {
+        return (x << k) | (x >> (64 - k));
+    }
     std::array<std::uint64_t, 4> m_s{};
 };
 

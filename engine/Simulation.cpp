@@ -17,7 +17,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 [[noreturn]] void blewUp(const std::string& what, std::uint64_t step) {
-    throw Error(ErrorCode::RunFailed, "the run blew up at step " + std::to_string(step) + ": " + what);
+    throw Error(ErrorCode::RunFailed,
+                "the run blew up at step " + std::to_string(step) + ": " + what);
 }
 
 } // namespace
@@ -34,19 +35,26 @@ Simulation::Simulation(const SimulationConfig& config)
     reorder();
     m_list.build(m_state, m_box);
     // Start from the streaming profile: the relaxed packing moves affinely.
-    for (std::size_t i = 0; i < m_state.size(); ++i) m_state.vx[i] = m_box.streamingVelocity(m_state.z[i]);
-    std::visit([&](const auto& law) { computeContactForces<std::decay_t<decltype(law)>, false>(
-                                          law, m_state, m_box, m_list, nullptr); },
-               m_law);
+    for (std::size_t i = 0; i < m_state.size(); ++i)
+        m_state.vx[i] = m_box.streamingVelocity(m_state.z[i]);
+    std::visit(
+        [&](const auto& law) {
+            computeContactForces<std::decay_t<decltype(law)>, false>(law, m_state, m_box, m_list,
+                                                                     nullptr);
+        },
+        m_law);
 }
 
 Simulation::Simulation(const SimulationConfig& config, ParticleState state, LeesEdwardsBox box)
     : m_config(config), m_law(makeContactLaw(config.law, config.eta)), m_state(std::move(state)),
       m_box(box) {
     startShear();
-    std::visit([&](const auto& law) { computeContactForces<std::decay_t<decltype(law)>, false>(
-                                          law, m_state, m_box, m_list, nullptr); },
-               m_law);
+    std::visit(
+        [&](const auto& law) {
+            computeContactForces<std::decay_t<decltype(law)>, false>(law, m_state, m_box, m_list,
+                                                                     nullptr);
+        },
+        m_law);
 }
 
 Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot& snap)
@@ -72,7 +80,8 @@ Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot&
     }
     m_list.restore(snap.list_start, snap.list_neighbours, std::move(image_pairs),
                    snap.list_offset_at_build, snap.list_builds);
-    for (int o = 0; o < kObservableCount; ++o) m_stats[o].restore(snap.stats[o]);
+    for (int o = 0; o < kObservableCount; ++o)
+        m_stats[o].restore(snap.stats[o]);
     m_preparation = snap.preparation;
     m_preparation_s = snap.preparation_s;
     m_stepping_s = snap.stepping_s;
@@ -94,7 +103,8 @@ SimulationSnapshot Simulation::snapshot() const {
         snap.list_image_pairs.insert(snap.list_image_pairs.end(),
                                      {p.i, p.j, byte(p.nx) | byte(p.ny) << 8 | byte(p.nz) << 16});
     }
-    for (int o = 0; o < kObservableCount; ++o) snap.stats[o] = m_stats[o].levels();
+    for (int o = 0; o < kObservableCount; ++o)
+        snap.stats[o] = m_stats[o].levels();
     snap.preparation = m_preparation;
     snap.preparation_s = m_preparation_s;
     snap.stepping_s = m_stepping_s;
@@ -109,10 +119,12 @@ void Simulation::reorder() {
     if (order.empty()) return;
     auto permute = [&](auto& v) {
         auto copy = v;
-        for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+        for (std::size_t k = 0; k < order.size(); ++k)
+            v[k] = copy[order[k]];
     };
     ParticleState& s = m_state;
-    for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.radius, &m_ux, &m_uy, &m_uz})
+    for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.radius, &m_ux,
+                    &m_uy, &m_uz})
         permute(*v);
     permute(s.id);
 }
@@ -128,7 +140,8 @@ void Simulation::startShear() {
     }
     m_sample_interval = sampleInterval(m_config);
     double max_radius = 0.0;
-    for (double r : m_state.radius) max_radius = std::max(max_radius, r);
+    for (double r : m_state.radius)
+        max_radius = std::max(max_radius, r);
     m_list = NeighbourList(max_radius, m_config.skin);
     m_list.build(m_state, m_box);
     m_dx.assign(m_state.size(), 0.0);
@@ -149,7 +162,8 @@ void Simulation::advance(std::uint64_t max_steps, const SampleSink& sink) {
 }
 
 SimulationResult Simulation::run(const SampleSink& sink) {
-    while (!finished()) advance(m_total_steps, sink);
+    while (!finished())
+        advance(m_total_steps, sink);
     return result();
 }
 
@@ -218,7 +232,8 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
         if (over > 0) {
             for (std::size_t i = 0; i < n; ++i)
                 if (!std::isfinite(x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i]))
-                    blewUp("particle " + std::to_string(i) + " has a non-finite position or velocity",
+                    blewUp("particle " + std::to_string(i) +
+                               " has a non-finite position or velocity",
                            m_step + 1);
             for (std::size_t i = 0; i < n; ++i) {
                 const double before = vx[i];
@@ -249,7 +264,8 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
                 if (!std::isfinite(v)) blewUp("an observable is not finite", m_step);
             const Phase phase = m_step > m_equil_steps ? Phase::Production : Phase::Equilibration;
             if (phase == Phase::Production)
-                for (int o = 0; o < kObservableCount; ++o) m_stats[o].add(smp.values[o]);
+                for (int o = 0; o < kObservableCount; ++o)
+                    m_stats[o].add(smp.values[o]);
             if (sink) sink(smp, phase);
         }
     }
@@ -257,7 +273,8 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
 
 SimulationResult Simulation::result() const {
     SimulationResult r;
-    for (int o = 0; o < kObservableCount; ++o) r.estimates[o] = m_stats[o].estimate();
+    for (int o = 0; o < kObservableCount; ++o)
+        r.estimates[o] = m_stats[o].estimate();
     const std::uint64_t prod = m_step > m_equil_steps ? m_step - m_equil_steps : 0;
     r.strain = m_box.shearRate() * m_dt * static_cast<double>(prod);
     r.steps = m_step;

@@ -26,9 +26,9 @@ using SampleSink = std::function<void(const Sample&, Phase)>;
 
 struct SimulationResult {
     std::array<Estimate, kObservableCount> estimates;
-    double strain = 0.0;          // production strain averaged over
-    std::uint64_t steps = 0;      // steps taken, equilibration included
-    double wall_s = 0.0;          // preparation plus stepping
+    double strain = 0.0;     // production strain averaged over
+    std::uint64_t steps = 0; // steps taken, equilibration included
+    double wall_s = 0.0;     // preparation plus stepping
     double preparation_s = 0.0;
     double particle_steps_per_s = 0.0; // N * steps / stepping time
     std::uint64_t neighbour_builds = 0;

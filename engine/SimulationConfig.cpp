@@ -25,9 +25,12 @@ void require(bool ok, const std::string& message) {
 
 double defaultTimeStep(ContactLawKind law) {
     switch (law) {
-    case ContactLawKind::Linear: return 0.05;
-    case ContactLawKind::Hertz: return 0.05;
-    case ContactLawKind::HertzRelative: return 0.05;
+    case ContactLawKind::Linear:
+        return 0.05;
+    case ContactLawKind::Hertz:
+        return 0.05;
+    case ContactLawKind::HertzRelative:
+        return 0.05;
     }
     return 0.05;
 }
@@ -67,9 +70,9 @@ void validate(const SimulationConfig& c) {
     require(std::isfinite(c.skin) && c.skin > 0.0 && c.skin <= 1.0,
             "skin must be in (0, 1], got " + fmt(c.skin));
     const double side = cubeSide(c.n, c.nu);
-    require(side > 2.0 * (1.0 + c.skin),
-            "the box (side " + fmt(side) + ") is too small for n = " + std::to_string(c.n) +
-                ": it must exceed twice the neighbour range");
+    require(side > 2.0 * (1.0 + c.skin), "the box (side " + fmt(side) +
+                                             ") is too small for n = " + std::to_string(c.n) +
+                                             ": it must exceed twice the neighbour range");
     require(productionSteps(c) / sampleInterval(c) >= 64,
             "prod-strain = " + fmt(c.production_strain) +
                 " is too short: it gives fewer than 64 samples for the error estimate");

@@ -17,14 +17,14 @@ inline constexpr std::size_t kMaxParticles = 10'000'000;
 struct SimulationConfig {
     std::size_t n = 1728;
     ContactLawKind law = ContactLawKind::Linear;
-    double eta = 1.0;        // damping input, eta/sqrt(k m) for the linear law
-    double nu = 0.64;        // volume fraction
+    double eta = 1.0;         // damping input, eta/sqrt(k m) for the linear law
+    double nu = 0.64;         // volume fraction
     double shear_rate = 1e-3; // Gamma = gamma sqrt(m/k)
     std::optional<double> dt; // [sqrt(m/k)]; empty means defaultTimeStep(law)
     std::uint64_t seed = 1;
     double equilibrate_strain = 2.0;
     double production_strain = 5.0;
-    double skin = 0.2;            // Verlet skin [a]; bench/engine_bench --skin measures the choice
+    double skin = 0.2; // Verlet skin [a]; bench/engine_bench --skin measures the choice
     std::uint64_t sample_interval = 0; // steps between samples; 0 picks one (sampleInterval())
 };
 

@@ -13,8 +13,8 @@ namespace {
 [[noreturn]] void fail(sqlite3* db, int rc, const std::string& context) {
     const int code = db ? sqlite3_extended_errcode(db) : rc;
     const std::string message = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-    throw Error(ErrorCode::Storage, context + ": " + message + " (SQLite code " + std::to_string(code) + ")",
-                code);
+    throw Error(ErrorCode::Storage,
+                context + ": " + message + " (SQLite code " + std::to_string(code) + ")", code);
 }
 
 } // namespace
@@ -22,9 +22,15 @@ namespace {
 Database::Database(const std::filesystem::path& path, Mode mode) : m_path(path) {
     int flags = SQLITE_OPEN_FULLMUTEX;
     switch (mode) {
-    case Mode::ReadOnly: flags |= SQLITE_OPEN_READONLY; break;
-    case Mode::ReadWrite: flags |= SQLITE_OPEN_READWRITE; break;
-    case Mode::ReadWriteCreate: flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE; break;
+    case Mode::ReadOnly:
+        flags |= SQLITE_OPEN_READONLY;
+        break;
+    case Mode::ReadWrite:
+        flags |= SQLITE_OPEN_READWRITE;
+        break;
+    case Mode::ReadWriteCreate:
+        flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+        break;
     }
     const int rc = sqlite3_open_v2(path.c_str(), &m_db, flags, nullptr);
     if (rc != SQLITE_OK) {
@@ -62,7 +68,9 @@ void Database::exec(const std::string& sql) {
     }
 }
 
-Statement Database::prepare(const std::string& sql) { return Statement(m_db, sql); }
+Statement Database::prepare(const std::string& sql) {
+    return Statement(m_db, sql);
+}
 
 std::int64_t Database::queryInt(const std::string& sql) {
     Statement st(m_db, sql);
@@ -70,12 +78,18 @@ std::int64_t Database::queryInt(const std::string& sql) {
     return st.getInt(0);
 }
 
-std::int64_t Database::lastInsertRowid() const { return sqlite3_last_insert_rowid(m_db); }
-int Database::changes() const { return sqlite3_changes(m_db); }
+std::int64_t Database::lastInsertRowid() const {
+    return sqlite3_last_insert_rowid(m_db);
+}
+int Database::changes() const {
+    return sqlite3_changes(m_db);
+}
 
 Statement::Statement(sqlite3* db, const std::string& sql) : m_db(db), m_sql(sql) {
-    const int rc = sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &m_stmt, nullptr);
-    if (rc != SQLITE_OK) fail(db, rc, sqlite3_db_filename(db, "main") ? sqlite3_db_filename(db, "main") : "sqlite");
+    const int rc =
+        sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &m_stmt, nullptr);
+    if (rc != SQLITE_OK)
+        fail(db, rc, sqlite3_db_filename(db, "main") ? sqlite3_db_filename(db, "main") : "sqlite");
 }
 
 Statement::~Statement() {
@@ -83,7 +97,8 @@ Statement::~Statement() {
 }
 
 Statement::Statement(Statement&& other) noexcept
-    : m_db(other.m_db), m_stmt(std::exchange(other.m_stmt, nullptr)), m_sql(std::move(other.m_sql)) {}
+    : m_db(other.m_db), m_stmt(std::exchange(other.m_stmt, nullptr)),
+      m_sql(std::move(other.m_sql)) {}
 
 Statement& Statement::bind(int index, double v) {
     const int rc = sqlite3_bind_double(m_stmt, index, v);
@@ -98,7 +113,8 @@ Statement& Statement::bind(int index, std::int64_t v) {
 }
 
 Statement& Statement::bind(int index, const std::string& v) {
-    const int rc = sqlite3_bind_text(m_stmt, index, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    const int rc =
+        sqlite3_bind_text(m_stmt, index, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     if (rc != SQLITE_OK) fail(m_db, rc, "bind");
     return *this;
 }
@@ -127,18 +143,32 @@ void Statement::reset() {
     sqlite3_clear_bindings(m_stmt);
 }
 
-int Statement::columnCount() const { return sqlite3_column_count(m_stmt); }
-std::string Statement::columnName(int i) const { return sqlite3_column_name(m_stmt, i); }
-bool Statement::isNull(int i) const { return sqlite3_column_type(m_stmt, i) == SQLITE_NULL; }
-int Statement::columnType(int i) const { return sqlite3_column_type(m_stmt, i); }
-double Statement::getDouble(int i) const { return sqlite3_column_double(m_stmt, i); }
-std::int64_t Statement::getInt(int i) const { return sqlite3_column_int64(m_stmt, i); }
+int Statement::columnCount() const {
+    return sqlite3_column_count(m_stmt);
+}
+std::string Statement::columnName(int i) const {
+    return sqlite3_column_name(m_stmt, i);
+}
+bool Statement::isNull(int i) const {
+    return sqlite3_column_type(m_stmt, i) == SQLITE_NULL;
+}
+int Statement::columnType(int i) const {
+    return sqlite3_column_type(m_stmt, i);
+}
+double Statement::getDouble(int i) const {
+    return sqlite3_column_double(m_stmt, i);
+}
+std::int64_t Statement::getInt(int i) const {
+    return sqlite3_column_int64(m_stmt, i);
+}
 std::string Statement::getText(int i) const {
     const auto* p = sqlite3_column_text(m_stmt, i);
     return p ? std::string(reinterpret_cast<const char*>(p)) : std::string();
 }
 
-Transaction::Transaction(Database& db) : m_db(db) { m_db.exec("BEGIN IMMEDIATE"); }
+Transaction::Transaction(Database& db) : m_db(db) {
+    m_db.exec("BEGIN IMMEDIATE");
+}
 
 Transaction::~Transaction() {
     if (!m_done) {

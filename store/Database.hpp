@@ -52,7 +52,9 @@ public:
     Statement& bind(int index, int v) { return bind(index, static_cast<std::int64_t>(v)); }
     Statement& bind(int index, const std::string& v);
     Statement& bindNull(int index);
-    Statement& bind(int index, std::optional<double> v) { return v ? bind(index, *v) : bindNull(index); }
+    Statement& bind(int index, std::optional<double> v) {
+        return v ? bind(index, *v) : bindNull(index);
+    }
 
     // Steps once; true while a row is available.
     bool step();
@@ -63,7 +65,8 @@ public:
     int columnCount() const;
     std::string columnName(int i) const;
     bool isNull(int i) const;
-    int columnType(int i) const; // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
+    int
+    columnType(int i) const; // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
     double getDouble(int i) const;
     std::int64_t getInt(int i) const;
     std::string getText(int i) const;

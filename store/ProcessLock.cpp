@@ -20,16 +20,19 @@ ProcessLock::ProcessLock(const std::filesystem::path& database) {
     const std::filesystem::path path = lockPath(database);
     m_fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (m_fd < 0)
-        throw Error(ErrorCode::Storage, path.string() + ": cannot open the lock file: " + std::strerror(errno));
+        throw Error(ErrorCode::Storage,
+                    path.string() + ": cannot open the lock file: " + std::strerror(errno));
     if (::flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
         char buf[32] = {};
         const ssize_t got = ::pread(m_fd, buf, sizeof buf - 1, 0);
         ::close(m_fd);
         m_fd = -1;
         std::string holder = got > 0 ? std::string(buf, static_cast<std::size_t>(got)) : "?";
-        while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-        throw Error(ErrorCode::Storage, "another jamsweep process (pid " + holder + ") is running " +
-                                            database.string() + "; wait for it to finish or stop it");
+        while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' '))
+            holder.pop_back();
+        throw Error(ErrorCode::Storage, "another jamsweep process (pid " + holder +
+                                            ") is running " + database.string() +
+                                            "; wait for it to finish or stop it");
     }
     const std::string pid = std::to_string(::getpid()) + "\n";
     if (::ftruncate(m_fd, 0) == 0) {

@@ -111,10 +111,14 @@ JOIN campaign_tasks ct ON ct.task_id = t.id JOIN campaigns c ON c.id = ct.campai
 
 std::string_view statusName(TaskStatus s) {
     switch (s) {
-    case TaskStatus::Pending: return "pending";
-    case TaskStatus::Running: return "running";
-    case TaskStatus::Done: return "done";
-    case TaskStatus::Failed: return "failed";
+    case TaskStatus::Pending:
+        return "pending";
+    case TaskStatus::Running:
+        return "running";
+    case TaskStatus::Done:
+        return "done";
+    case TaskStatus::Failed:
+        return "failed";
     }
     return "?";
 }
@@ -134,12 +138,14 @@ ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
     const bool exists = std::filesystem::exists(path, ec);
     if (exists && !std::filesystem::is_regular_file(path, ec))
         throw Error(ErrorCode::Storage, path.string() + ": not a regular file");
-    if (!exists && !path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), ec))
+    if (!exists && !path.parent_path().empty() &&
+        !std::filesystem::is_directory(path.parent_path(), ec))
         throw Error(ErrorCode::Storage, path.string() + ": the directory does not exist");
     store.m_lock = std::make_unique<ProcessLock>(path);
     store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadWriteCreate);
     store.checkSchema(true);
-    store.m_db->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
+    store.m_db->exec(
+        "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
     return store;
 }
 
@@ -163,11 +169,12 @@ void ResultStore::checkSchema(bool may_create) {
         version = m_db->queryInt("PRAGMA user_version");
         objects = m_db->queryInt("SELECT count(*) FROM sqlite_master");
     } catch (const Error& e) {
-        throw Error(ErrorCode::Storage, m_path.string() + ": not a jamsweep database (" + e.what() + ")",
-                    e.detail());
+        throw Error(ErrorCode::Storage,
+                    m_path.string() + ": not a jamsweep database (" + e.what() + ")", e.detail());
     }
     if (app == 0 && version == 0 && objects == 0) {
-        if (!may_create) throw Error(ErrorCode::Storage, m_path.string() + ": the database is empty");
+        if (!may_create)
+            throw Error(ErrorCode::Storage, m_path.string() + ": the database is empty");
         sql::Transaction tx(*m_db);
         m_db->exec(schemaSql());
         m_db->exec("PRAGMA application_id = " + std::to_string(kApplicationId) +
@@ -179,10 +186,12 @@ void ResultStore::checkSchema(bool may_create) {
         return;
     }
     if (app != kApplicationId)
-        throw Error(ErrorCode::Storage,
-                    m_path.string() + ": not a jamsweep database (SQLite application_id " + std::to_string(app) + ")");
+        throw Error(ErrorCode::Storage, m_path.string() +
+                                            ": not a jamsweep database (SQLite application_id " +
+                                            std::to_string(app) + ")");
     if (version != kSchemaVersion)
-        throw Error(ErrorCode::Storage, m_path.string() + ": schema version " + std::to_string(version) +
+        throw Error(ErrorCode::Storage, m_path.string() + ": schema version " +
+                                            std::to_string(version) +
                                             " is not supported (this jamsweep reads version " +
                                             std::to_string(kSchemaVersion) + ")");
 }
@@ -200,13 +209,19 @@ std::int64_t ResultStore::upsertCampaign(const std::string& name, const std::str
     std::int64_t id = 0;
     if (find.step()) {
         id = find.getInt(0);
-        auto up = m_db->prepare(
-            "UPDATE campaigns SET file_path = ?, file_text = ?, file_hash = ?, updated_at = ? WHERE id = ?");
+        auto up = m_db->prepare("UPDATE campaigns SET file_path = ?, file_text = ?, file_hash = ?, "
+                                "updated_at = ? WHERE id = ?");
         up.bind(1, file_path).bind(2, text).bind(3, hash).bind(4, now).bind(5, id).run();
     } else {
         auto ins = m_db->prepare("INSERT INTO campaigns(name, file_path, file_text, file_hash, "
                                  "created_at, updated_at) VALUES (?, ?, ?, ?, ?, ?)");
-        ins.bind(1, name).bind(2, file_path).bind(3, text).bind(4, hash).bind(5, now).bind(6, now).run();
+        ins.bind(1, name)
+            .bind(2, file_path)
+            .bind(3, text)
+            .bind(4, hash)
+            .bind(5, now)
+            .bind(6, now)
+            .run();
         id = m_db->lastInsertRowid();
     }
     tx.commit();
@@ -216,10 +231,11 @@ std::int64_t ResultStore::upsertCampaign(const std::string& name, const std::str
 std::int64_t ResultStore::addTask(std::int64_t campaign_id, const TaskSpec& spec) {
     sql::Transaction tx(*m_db);
     const SimulationConfig& c = spec.config;
-    auto ins = m_db->prepare(
-        "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, production_strain, "
-        "nu, gamma, seed, status, cost, run_file, created_at) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'pending', ?, ?, ?) ON CONFLICT(key) DO NOTHING");
+    auto ins = m_db->prepare("INSERT INTO tasks(key, hash, law, n, eta, dt, skin, "
+                             "equilibrate_strain, production_strain, "
+                             "nu, gamma, seed, status, cost, run_file, created_at) "
+                             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'pending', ?, ?, ?) ON "
+                             "CONFLICT(key) DO NOTHING");
     ins.bind(1, spec.key).bind(2, spec.hash).bind(3, std::string(lawName(c.law)));
     ins.bind(4, static_cast<std::int64_t>(c.n)).bind(5, c.eta).bind(6, effectiveTimeStep(c));
     ins.bind(7, c.skin).bind(8, c.equilibrate_strain).bind(9, c.production_strain);
@@ -230,7 +246,8 @@ std::int64_t ResultStore::addTask(std::int64_t campaign_id, const TaskSpec& spec
     find.bind(1, spec.key);
     if (!find.step()) throw Error(ErrorCode::Internal, "task vanished after insert");
     const std::int64_t id = find.getInt(0);
-    auto link = m_db->prepare("INSERT OR IGNORE INTO campaign_tasks(campaign_id, task_id) VALUES (?, ?)");
+    auto link =
+        m_db->prepare("INSERT OR IGNORE INTO campaign_tasks(campaign_id, task_id) VALUES (?, ?)");
     link.bind(1, campaign_id).bind(2, id).run();
     tx.commit();
     return id;
@@ -272,7 +289,8 @@ std::vector<TaskRow> ResultStore::campaignTasks(std::int64_t campaign_id) {
 }
 
 std::vector<StoredCampaign> ResultStore::campaigns() {
-    auto st = m_db->prepare("SELECT id, name, file_path, file_text, file_hash FROM campaigns ORDER BY id");
+    auto st = m_db->prepare(
+        "SELECT id, name, file_path, file_text, file_hash FROM campaigns ORDER BY id");
     std::vector<StoredCampaign> out;
     while (st.step())
         out.push_back({st.getInt(0), st.getText(1), st.getText(2), st.getText(3), st.getText(4)});
@@ -292,8 +310,10 @@ std::vector<CampaignStatus> ResultStore::status() {
     while (st.step()) {
         CampaignStatus s;
         s.name = st.getText(0);
-        s.pending = st.getInt(1), s.running = st.getInt(2), s.done = st.getInt(3), s.failed = st.getInt(4);
-        s.remaining_cost = st.getDouble(5), s.done_cost = st.getDouble(6), s.done_wall_s = st.getDouble(7);
+        s.pending = st.getInt(1), s.running = st.getInt(2), s.done = st.getInt(3),
+        s.failed = st.getInt(4);
+        s.remaining_cost = st.getDouble(5), s.done_cost = st.getDouble(6),
+        s.done_wall_s = st.getDouble(7);
         out.push_back(s);
     }
     return out;
@@ -319,7 +339,8 @@ int ResultStore::retryFailed(std::int64_t campaign_id, int max_attempts) {
     return n;
 }
 
-void ResultStore::markRunning(std::int64_t task, const std::string& host, const std::string& code_version) {
+void ResultStore::markRunning(std::int64_t task, const std::string& host,
+                              const std::string& code_version) {
     sql::Transaction tx(*m_db);
     auto st = m_db->prepare("UPDATE tasks SET status = 'running', attempts = attempts + 1, "
                             "started_at = ?, host = ?, code_version = ? WHERE id = ?");
@@ -332,7 +353,8 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     {
         auto g = m_db->prepare("SELECT gamma FROM tasks WHERE id = ?");
         g.bind(1, task);
-        if (!g.step()) throw Error(ErrorCode::Internal, "markDone: no task " + std::to_string(task));
+        if (!g.step())
+            throw Error(ErrorCode::Internal, "markDone: no task " + std::to_string(task));
         gamma = g.getDouble(0);
     }
     std::string cols = "task_id", marks = "?";
@@ -345,11 +367,14 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
             "friction, friction_err, particle_steps_per_s, recorded_at";
     marks += ", ?, ?, ?, ?, ?, ?, ?, ?, ?, ?";
     sql::Transaction tx(*m_db);
-    auto st = m_db->prepare("INSERT OR REPLACE INTO task_results(" + cols + ") VALUES (" + marks + ")");
+    auto st =
+        m_db->prepare("INSERT OR REPLACE INTO task_results(" + cols + ") VALUES (" + marks + ")");
     int k = 1;
     st.bind(k++, task);
     bool converged = true;
-    auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+    auto finite = [](double v) {
+        return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+    };
     for (const Estimate& e : r.estimates) {
         st.bind(k++, e.mean);
         st.bind(k++, finite(e.error));
@@ -365,14 +390,15 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
         inertial = gamma / std::sqrt(pi.mean);
         inertial_err = finite(*inertial * 0.5 * pi.error / pi.mean);
         friction = sig.mean / pi.mean;
-        friction_err = finite(std::abs(*friction) *
-                              std::hypot(sig.error / sig.mean, pi.error / pi.mean));
+        friction_err =
+            finite(std::abs(*friction) * std::hypot(sig.error / sig.mean, pi.error / pi.mean));
     }
     st.bind(k++, r.strain);
     st.bind(k++, static_cast<std::int64_t>(r.steps));
     st.bind(k++, static_cast<std::int64_t>(sig.samples));
     st.bind(k++, converged ? 1 : 0);
-    for (const auto& v : {inertial, inertial_err, friction, friction_err}) st.bind(k++, v);
+    for (const auto& v : {inertial, inertial_err, friction, friction_err})
+        st.bind(k++, v);
     st.bind(k++, r.particle_steps_per_s);
     st.bind(k++, utcNow());
     st.run();
@@ -384,7 +410,8 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
 
 void ResultStore::markFailed(std::int64_t task, const std::string& error) {
     sql::Transaction tx(*m_db);
-    auto up = m_db->prepare("UPDATE tasks SET status = 'failed', error = ?, finished_at = ? WHERE id = ?");
+    auto up = m_db->prepare(
+        "UPDATE tasks SET status = 'failed', error = ?, finished_at = ? WHERE id = ?");
     up.bind(1, error).bind(2, utcNow()).bind(3, task).run();
     auto log = m_db->prepare("INSERT INTO task_errors(task_id, attempt, error, at) "
                              "SELECT id, attempts, ?, ? FROM tasks WHERE id = ?");
@@ -394,7 +421,8 @@ void ResultStore::markFailed(std::int64_t task, const std::string& error) {
 
 void ResultStore::markInterrupted(std::int64_t task) {
     sql::Transaction tx(*m_db);
-    auto up = m_db->prepare("UPDATE tasks SET status = 'pending' WHERE id = ? AND status = 'running'");
+    auto up =
+        m_db->prepare("UPDATE tasks SET status = 'pending' WHERE id = ? AND status = 'running'");
     up.bind(1, task).run();
     tx.commit();
 }

@@ -738,7 +738,8 @@ SimulationSnapshot readCheckpoint(hid_t file) {
     }
     // The engine checks the sizes against its task; here only that the arrays agree.
     const std::size_t n = snap.state.size();
-    if (snap.state.id.size() != n) throw Failure("/checkpoint/id and /checkpoint/x differ in length");
+    if (snap.state.id.size() != n)
+        throw Failure("/checkpoint/id and /checkpoint/x differ in length");
     for (const auto& [name, member] : kParticleArrays)
         if ((snap.state.*member).size() != n)
             throw Failure(std::string("/checkpoint/") + name +

@@ -5,7 +5,8 @@
 namespace jamsweep {
 
 std::filesystem::path defaultDatabasePath(const Campaign& c) {
-    const std::filesystem::path dir = c.path.empty() ? std::filesystem::path(".") : c.path.parent_path();
+    const std::filesystem::path dir =
+        c.path.empty() ? std::filesystem::path(".") : c.path.parent_path();
     return (dir.empty() ? std::filesystem::path(".") : dir) / (c.name + ".sqlite");
 }
 
@@ -34,13 +35,17 @@ PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign) {
     p.interrupted_reset = static_cast<std::size_t>(store.resetInterrupted());
     p.campaign_id = store.upsertCampaign(campaign.name, campaign.path.string(), campaign.text,
                                          fnv1aHex(campaign.text));
-    for (const TaskSpec& spec : specs) store.addTask(p.campaign_id, spec);
+    for (const TaskSpec& spec : specs)
+        store.addTask(p.campaign_id, spec);
     p.retried = static_cast<std::size_t>(store.retryFailed(p.campaign_id, campaign.max_attempts));
     for (TaskRow& row : store.campaignTasks(p.campaign_id)) {
         ++p.total;
-        if (row.status == TaskStatus::Done) ++p.done;
-        else if (row.status == TaskStatus::Failed) ++p.failed;
-        else p.open.push_back(std::move(row));
+        if (row.status == TaskStatus::Done)
+            ++p.done;
+        else if (row.status == TaskStatus::Failed)
+            ++p.failed;
+        else
+            p.open.push_back(std::move(row));
     }
     return p;
 }

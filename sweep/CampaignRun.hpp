@@ -18,7 +18,7 @@ std::filesystem::path defaultDatabasePath(const Campaign& c);
 
 struct PreparedCampaign {
     std::int64_t campaign_id = 0;
-    std::vector<TaskRow> open;     // pending after the resets, to run now
+    std::vector<TaskRow> open; // pending after the resets, to run now
     std::size_t total = 0, done = 0, failed = 0, interrupted_reset = 0, retried = 0;
 };
 

@@ -22,8 +22,9 @@ std::string formatDuration(double s) {
 std::string Progress::describe(std::size_t i) const {
     const SimulationConfig& c = (*m_tasks)[i].spec.config;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s nu=%.6g Gamma=%.3g seed=%llu", std::string(lawName(c.law)).c_str(),
-                  c.nu, c.shear_rate, static_cast<unsigned long long>(c.seed));
+    std::snprintf(buf, sizeof buf, "%s nu=%.6g Gamma=%.3g seed=%llu",
+                  std::string(lawName(c.law)).c_str(), c.nu, c.shear_rate,
+                  static_cast<unsigned long long>(c.seed));
     return buf;
 }
 
@@ -36,7 +37,8 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads) {
     m_threads = threads;
     m_state.assign(tasks.size(), 0);
     m_total_cost = 0.0;
-    for (const TaskRow& t : tasks) m_total_cost += t.spec.cost;
+    for (const TaskRow& t : tasks)
+        m_total_cost += t.spec.cost;
     m_start = m_last_draw = std::chrono::steady_clock::now();
     std::fprintf(m_out, "jamsweep: %zu tasks to run on %d threads\n", tasks.size(), threads);
     std::fflush(m_out);
@@ -96,7 +98,8 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
     }
     const double elapsed = std::chrono::duration<double>(now - m_start).count();
     const double finished_cost = m_done_cost + running_cost;
-    const double eta = finished_cost > 0 ? elapsed * (m_total_cost - finished_cost) / finished_cost : NAN;
+    const double eta =
+        finished_cost > 0 ? elapsed * (m_total_cost - finished_cost) / finished_cost : NAN;
     std::fprintf(m_out, "\r\033[K[%d/%zu done, %d running, %d failed] strain%s  ETA %s", m_done,
                  m_state.size(), m_running, m_failed, strains.c_str(), formatDuration(eta).c_str());
     std::fflush(m_out);

@@ -41,7 +41,8 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
     std::atomic<int> active{0};
     tbb::concurrent_queue<Event> events;
     std::vector<std::atomic<double>> strain_done(tasks.size());
-    for (auto& s : strain_done) s.store(0.0);
+    for (auto& s : strain_done)
+        s.store(0.0);
 
     // Every slot goes to workers: the calling thread stays outside the arena as the writer.
     tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
@@ -58,15 +59,19 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
             run_options.checkpoint_interval_s = options.checkpoint_interval_s;
             run_options.code_version = options.code_version;
             run_options.stop = &stop;
-            run_options.progress = [&strain_done, i](double done, double) { strain_done[i].store(done); };
-            TaskOutcome outcome = runTask(tasks[i].spec, runs / tasks[i].spec.run_file, run_options);
+            run_options.progress = [&strain_done, i](double done, double) {
+                strain_done[i].store(done);
+            };
+            TaskOutcome outcome =
+                runTask(tasks[i].spec, runs / tasks[i].spec.run_file, run_options);
             events.push({Event::Kind::Finished, i, std::move(outcome)});
         }
         --active;
     };
     active = threads;
     arena.execute([&] {
-        for (int t = 0; t < threads; ++t) group.run(worker);
+        for (int t = 0; t < threads; ++t)
+            group.run(worker);
     });
 
     if (options.progress) options.progress->begin(tasks, threads);

@@ -25,9 +25,7 @@ struct SweepReport {
     int threads = 1;
     double wall_s = 0.0;
     double busy_s = 0.0; // summed task time: busy core-seconds
-    double efficiency() const {
-        return wall_s > 0.0 ? busy_s / (threads * wall_s) : 0.0;
-    }
+    double efficiency() const { return wall_s > 0.0 ? busy_s / (threads * wall_s) : 0.0; }
 };
 
 SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& options);

@@ -30,8 +30,9 @@ std::string fnv1aHex(const std::string& text) {
 TaskIdentity taskIdentity(const SimulationConfig& c) {
     TaskIdentity id;
     id.key = std::string(kTaskKeySchema) + ";law=" + std::string(lawName(c.law)) +
-             ";n=" + std::to_string(c.n) + ";eta=" + e17(c.eta) + ";dt=" + e17(effectiveTimeStep(c)) +
-             ";skin=" + e17(c.skin) + ";equilibrate_strain=" + e17(c.equilibrate_strain) +
+             ";n=" + std::to_string(c.n) + ";eta=" + e17(c.eta) +
+             ";dt=" + e17(effectiveTimeStep(c)) + ";skin=" + e17(c.skin) +
+             ";equilibrate_strain=" + e17(c.equilibrate_strain) +
              ";production_strain=" + e17(c.production_strain) +
              ";sample_interval=" + std::to_string(sampleInterval(c)) + ";nu=" + e17(c.nu) +
              ";gamma=" + e17(c.shear_rate) + ";seed=" + std::to_string(c.seed);
@@ -40,7 +41,8 @@ TaskIdentity taskIdentity(const SimulationConfig& c) {
 }
 
 double taskCost(const SimulationConfig& c) {
-    return static_cast<double>(c.n) * static_cast<double>(equilibrationSteps(c) + productionSteps(c));
+    return static_cast<double>(c.n) *
+           static_cast<double>(equilibrationSteps(c) + productionSteps(c));
 }
 
 double canonicalGridValue(double v) {

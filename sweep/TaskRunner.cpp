@@ -12,7 +12,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(Clock::duration d) {
+    return std::chrono::duration<double>(d).count();
+}
 
 // Steps per chunk: about a tenth of a second of work, so a stop request is seen quickly.
 std::uint64_t chunkSteps(const SimulationConfig& c) {
@@ -54,11 +56,13 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         // database lock keeps other processes out), so any such file is stale.
         const std::string stale_prefix = run_file.filename().string() + ".tmp.";
         if (std::filesystem::is_directory(run_file.parent_path(), ec))
-            for (const auto& entry : std::filesystem::directory_iterator(run_file.parent_path(), ec))
+            for (const auto& entry :
+                 std::filesystem::directory_iterator(run_file.parent_path(), ec))
                 if (entry.path().filename().string().rfind(stale_prefix, 0) == 0)
                     std::filesystem::remove(entry.path(), ec);
         if (std::filesystem::exists(run_file, ec)) {
-            // A run file from an interrupted run: continue from its checkpoint if it is this task's.
+            // A run file from an interrupted run: continue from its checkpoint if it is this
+            // task's.
             try {
                 RunFileContents contents = RunFile::read(run_file);
                 const AttributeValue* key = contents.parameters.find("task_key");
@@ -88,7 +92,8 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
             }
             sim->advance(chunk, sink);
             if (options.progress)
-                options.progress(sim->box().shearRate() * sim->timeStep() * sim->step(), total_strain);
+                options.progress(sim->box().shearRate() * sim->timeStep() * sim->step(),
+                                 total_strain);
             if (seconds(Clock::now() - last_checkpoint) >= options.checkpoint_interval_s &&
                 !sim->finished()) {
                 const SimulationSnapshot snap = sim->snapshot();

@@ -23,14 +23,16 @@ Outcome sh(const std::string& args) {
     Outcome o;
     FILE* p = popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};
-    while (p && std::fgets(buf.data(), buf.size(), p)) o.out += buf.data();
+    while (p && std::fgets(buf.data(), buf.size(), p))
+        o.out += buf.data();
     const int status = p ? pclose(p) : -1;
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return o;
 }
 
 fs::path freshDir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("jamsweep-cli-" + name + "-" + std::to_string(getpid()));
+    const fs::path d =
+        fs::temp_directory_path() / ("jamsweep-cli-" + name + "-" + std::to_string(getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
     return d;
@@ -64,7 +66,8 @@ const fs::path& smallCampaign() {
 
 int lines(const std::string& s) {
     int n = 0;
-    for (char c : s) n += c == '\n';
+    for (char c : s)
+        n += c == '\n';
     return n;
 }
 
@@ -73,11 +76,19 @@ int lines(const std::string& s) {
 TEST(RunCommand, BadCampaignFilesAreRefusedWithExitCode2AndWriteNothing) {
     const fs::path d = freshDir("bad");
     const std::pair<const char*, const char*> cases[] = {
-        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\n[grid]\nnu = [0.6]\ngamma = [0]\n", "grid.gamma"},
-        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\nbogus = 1\n[grid]\nnu = [0.6]\ngamma = [1e-2]\n", "run.bogus"},
-        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\n[grid]\nnu = []\ngamma = [1e-2]\n", "grid.nu"},
+        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = "
+         "5\n[grid]\nnu = [0.6]\ngamma = [0]\n",
+         "grid.gamma"},
+        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\nbogus = "
+         "1\n[grid]\nnu = [0.6]\ngamma = [1e-2]\n",
+         "run.bogus"},
+        {"[campaign]\nname = \"x\"\n[run]\nequilibrate_strain = 1\nproduction_strain = "
+         "5\n[grid]\nnu = []\ngamma = [1e-2]\n",
+         "grid.nu"},
         {"[campaign\nname = \"x\"\n", "syntax"},
-        {"[campaign]\nname = \"x\"\n[model]\nlaw = \"hooke\"\n[run]\nequilibrate_strain = 1\nproduction_strain = 5\n[grid]\nnu = [0.6]\ngamma = [1e-2]\n", "model.law"},
+        {"[campaign]\nname = \"x\"\n[model]\nlaw = \"hooke\"\n[run]\nequilibrate_strain = "
+         "1\nproduction_strain = 5\n[grid]\nnu = [0.6]\ngamma = [1e-2]\n",
+         "model.law"},
     };
     for (const auto& [text, key] : cases) {
         std::ofstream(d / "bad.toml") << text;
@@ -96,7 +107,8 @@ TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
     const fs::path d = freshDir("notdb");
     std::ofstream(d / "c.toml") << kSmall;
     std::ofstream(d / "precious.txt") << "my thesis\n";
-    const Outcome o = sh("run " + (d / "c.toml").string() + " --db " + (d / "precious.txt").string());
+    const Outcome o =
+        sh("run " + (d / "c.toml").string() + " --db " + (d / "precious.txt").string());
     EXPECT_NE(o.exit_code, 0);
     EXPECT_NE(o.out.find("not a jamsweep database"), std::string::npos) << o.out;
     std::ifstream in(d / "precious.txt");
@@ -109,10 +121,11 @@ TEST(QueryCommand, CsvHasTheResultsColumnsAndFullPrecision) {
     const Outcome o = sh("query " + db.string() + " --format csv");
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_EQ(lines(o.out), 5) << o.out; // header and four tasks
-    EXPECT_EQ(o.out.rfind("campaign,law,n,eta,dt,nu,gamma,seed,sigma,sigma_err,pi,pi_err,temperature,"
-                          "temperature_err,coordination,coordination_err,strain",
-                          0),
-              0u)
+    EXPECT_EQ(
+        o.out.rfind("campaign,law,n,eta,dt,nu,gamma,seed,sigma,sigma_err,pi,pi_err,temperature,"
+                    "temperature_err,coordination,coordination_err,strain",
+                    0),
+        0u)
         << o.out;
     EXPECT_NE(o.out.find("0.050000000000000003"), std::string::npos) << "dt with 17 digits";
 }
@@ -133,13 +146,17 @@ TEST(QueryCommand, FiltersAndJson) {
 TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
     const fs::path db = smallCampaign() / "small.sqlite";
     const auto before = fs::last_write_time(db);
-    const Outcome sel = sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"");
+    const Outcome sel =
+        sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"");
     EXPECT_EQ(sel.out, "n\n4\n");
     const Outcome del = sh("query " + db.string() + " --sql \"DELETE FROM task_results\"");
     EXPECT_NE(del.exit_code, 0);
     EXPECT_EQ(lines(del.out), 1) << del.out;
     EXPECT_NE(del.out.find("readonly"), std::string::npos) << del.out;
-    EXPECT_EQ(sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"").out, "n\n4\n");
+    EXPECT_EQ(
+        sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"")
+            .out,
+        "n\n4\n");
     EXPECT_EQ(fs::last_write_time(db), before);
 }
 

@@ -19,7 +19,8 @@ Outcome runJamsweep(const std::string& args) {
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return o;
     std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), buf.size(), p)) o.out += buf.data();
+    while (std::fgets(buf.data(), buf.size(), p))
+        o.out += buf.data();
     const int status = pclose(p);
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return o;
@@ -27,7 +28,8 @@ Outcome runJamsweep(const std::string& args) {
 
 int lineCount(const std::string& s) {
     int n = 0;
-    for (char c : s) n += c == '\n';
+    for (char c : s)
+        n += c == '\n';
     return n;
 }
 
@@ -38,8 +40,7 @@ TEST(SimulateCommand, JsonHasTheDocumentedKeysAndFullPrecision) {
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_EQ(lineCount(o.out), 1);
     for (const char* key : {"sigma", "sigma_err", "pi", "pi_err", "temperature", "temperature_err",
-                            "coordination", "strain", "steps", "wall_s", "particle_steps_per_s"})
-    {
+                            "coordination", "strain", "steps", "wall_s", "particle_steps_per_s"}) {
         std::string quoted = "\"";
         quoted += key;
         quoted += "\": ";
@@ -71,17 +72,16 @@ TEST(SimulateCommand, BadInputIsOneLineNamingTheArgumentWithExitCode2) {
         const char* args;
         const char* names;
     };
-    for (const Case c : {Case{"--nu 0 --gamma 1e-3", "nu"}, Case{"--nu -0.5 --gamma 1e-3", "nu"},
-                         Case{"--nu 0.9 --gamma 1e-3", "nu"}, Case{"--nu 0.64 --gamma 0", "gamma"},
-                         Case{"--nu 0.64 --gamma -1", "gamma"},
-                         Case{"--nu 0.64 --gamma 1e-3 --n 1001", "n must"},
-                         Case{"--nu 0.64 --gamma 1e-3 --n -4", "n must"},
-                         Case{"--nu 0.64 --gamma 1e-3 --dt 0", "dt"},
-                         Case{"--nu 0.64 --gamma 1e-3 --dt -0.1", "dt"},
-                         Case{"--nu 0.64 --gamma 1e-3 --dt 0.9", "dt"},
-                         Case{"--nu 0.64 --gamma 1e-3 --law hooke", "law"},
-                         Case{"--nu abc --gamma 1e-3", "--nu"}, Case{"--gamma 1e-3", "--nu"},
-                         Case{"--nu nan --gamma 1e-3", "nu"}}) {
+    for (const Case c :
+         {Case{"--nu 0 --gamma 1e-3", "nu"}, Case{"--nu -0.5 --gamma 1e-3", "nu"},
+          Case{"--nu 0.9 --gamma 1e-3", "nu"}, Case{"--nu 0.64 --gamma 0", "gamma"},
+          Case{"--nu 0.64 --gamma -1", "gamma"}, Case{"--nu 0.64 --gamma 1e-3 --n 1001", "n must"},
+          Case{"--nu 0.64 --gamma 1e-3 --n -4", "n must"},
+          Case{"--nu 0.64 --gamma 1e-3 --dt 0", "dt"},
+          Case{"--nu 0.64 --gamma 1e-3 --dt -0.1", "dt"},
+          Case{"--nu 0.64 --gamma 1e-3 --dt 0.9", "dt"},
+          Case{"--nu 0.64 --gamma 1e-3 --law hooke", "law"}, Case{"--nu abc --gamma 1e-3", "--nu"},
+          Case{"--gamma 1e-3", "--nu"}, Case{"--nu nan --gamma 1e-3", "nu"}}) {
         const Outcome o = runJamsweep(std::string("simulate ") + c.args);
         EXPECT_EQ(o.exit_code, 2) << c.args << ": " << o.out;
         EXPECT_EQ(lineCount(o.out), 1) << c.args << ": " << o.out;

@@ -36,7 +36,8 @@ TEST(BlockingAccumulator, UncorrelatedSeriesKeepsTheNaiveError) {
     const std::size_t n = 100000;
     Random rng(3);
     BlockingAccumulator acc;
-    for (std::size_t t = 0; t < n; ++t) acc.add(rng.uniform());
+    for (std::size_t t = 0; t < n; ++t)
+        acc.add(rng.uniform());
     const Estimate est = acc.estimate();
     const double exact = std::sqrt(1.0 / 12.0 / n);
     EXPECT_NEAR(est.error / exact, 1.0, 0.1);
@@ -45,6 +46,7 @@ TEST(BlockingAccumulator, UncorrelatedSeriesKeepsTheNaiveError) {
 
 TEST(BlockingAccumulator, ShortSeriesIsNotConverged) {
     BlockingAccumulator acc;
-    for (int t = 0; t < 10; ++t) acc.add(t); // a trend: strongly correlated, few samples
+    for (int t = 0; t < 10; ++t)
+        acc.add(t); // a trend: strongly correlated, few samples
     EXPECT_FALSE(acc.estimate().converged);
 }

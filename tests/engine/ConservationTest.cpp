@@ -30,7 +30,8 @@ double totalEnergy(const Sample& smp, const ParticleState& s) {
 // Stated tolerance: |E(t) - E(0)| < 1e-3 E(0) over 10^4 steps at dt = 0.05, for a jammed packing
 // (nu = 0.66) with random velocities whose kinetic energy is comparable to the elastic energy.
 TEST(Conservation, EnergyWithoutDampingOrShear) {
-    for (auto law : {ContactLawKind::Linear, ContactLawKind::Hertz, ContactLawKind::HertzRelative}) {
+    for (auto law :
+         {ContactLawKind::Linear, ContactLawKind::Hertz, ContactLawKind::HertzRelative}) {
         auto [state, box] = test::relaxedPacking(432, 0.66, 5, law);
         test::addRandomVelocities(state, 0.02, 9);
         SimulationConfig c = unsheared(0.0, 0.05);
@@ -59,11 +60,13 @@ TEST(Conservation, MomentumToRounding) {
         test::addRandomVelocities(state, 0.05, 10);
         Simulation sim(unsheared(eta, 0.05), state, box);
         double p_scale = 0.0;
-        for (std::size_t i = 0; i < 432; ++i) p_scale += std::abs(sim.state().vx[i]);
+        for (std::size_t i = 0; i < 432; ++i)
+            p_scale += std::abs(sim.state().vx[i]);
         sim.advance(10'000);
         double px = 0, py = 0, pz = 0;
         const ParticleState& s = sim.state();
-        for (std::size_t i = 0; i < s.size(); ++i) px += s.vx[i], py += s.vy[i], pz += s.vz[i];
+        for (std::size_t i = 0; i < s.size(); ++i)
+            px += s.vx[i], py += s.vy[i], pz += s.vz[i];
         const double p = std::sqrt(px * px + py * py + pz * pz);
         EXPECT_LT(p, 1e-12 * 432) << "eta = " << eta << ", |P| = " << p;
         EXPECT_GT(p_scale, 1.0);

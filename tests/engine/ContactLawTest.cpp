@@ -10,8 +10,8 @@ using namespace jamsweep;
 namespace {
 
 struct Collision {
-    double duration = 0.0;        // time with overlap > 0
-    double restitution = 0.0;     // -(relative velocity after)/(before)
+    double duration = 0.0;    // time with overlap > 0
+    double restitution = 0.0; // -(relative velocity after)/(before)
 };
 
 Collision collide(ContactLawKind law, double eta, double radius, double speed, double dt) {
@@ -47,7 +47,8 @@ Collision collide(ContactLawKind law, double eta, double radius, double speed, d
 
 } // namespace
 
-// Linear spring-dashpot, reduced mass 1/2: omega = sqrt(2k - eta^2), e = exp(-eta t_c), t_c = pi/omega.
+// Linear spring-dashpot, reduced mass 1/2: omega = sqrt(2k - eta^2), e = exp(-eta t_c), t_c =
+// pi/omega.
 TEST(LinearSpringDashpot, RestitutionMatchesTheAnalyticSolution) {
     for (double eta : {0.1, 0.5, 1.0}) {
         const double omega = std::sqrt(2.0 - eta * eta);
@@ -64,7 +65,8 @@ TEST(LinearSpringDashpot, RestitutionMatchesTheAnalyticSolution) {
 TEST(LinearSpringDashpot, RestitutionAtTheDefaultTimeStep) {
     const double eta = 0.5;
     const double e = std::exp(-eta * M_PI / std::sqrt(2.0 - eta * eta));
-    const Collision col = collide(ContactLawKind::Linear, eta, 0.5, 0.1, defaultTimeStep(ContactLawKind::Linear));
+    const Collision col =
+        collide(ContactLawKind::Linear, eta, 0.5, 0.1, defaultTimeStep(ContactLawKind::Linear));
     EXPECT_NEAR(col.restitution / e, 1.0, 0.03);
 }
 
@@ -72,8 +74,8 @@ TEST(LinearSpringDashpot, RestitutionAtTheDefaultTimeStep) {
 // 2 (5/4)^{2/5} (2/5) B(2/5, 1/2) for F = k delta^{3/2}.
 TEST(HertzSpringDashpot, ContactDurationScalesAsSpeedToTheMinusOneFifth) {
     const double m_eff = 0.5;
-    const double prefactor = 2.0 * std::pow(1.25, 0.4) * 0.4 * std::tgamma(0.4) * std::tgamma(0.5) /
-                             std::tgamma(0.9);
+    const double prefactor =
+        2.0 * std::pow(1.25, 0.4) * 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
     for (double v : {0.01, 0.1, 1.0}) {
         const double expected = prefactor * std::pow(m_eff, 0.4) * std::pow(v, -0.2);
         const Collision col = collide(ContactLawKind::Hertz, 0.0, 0.5, v, 1e-3);

@@ -20,7 +20,9 @@ SimulationConfig smallRun(std::uint64_t seed) {
     return c;
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 } // namespace
 
@@ -40,7 +42,8 @@ TEST(Determinism, SameSeedSameBits) {
 TEST(Determinism, SplittingARunIntoChunksChangesNothing) {
     Simulation a(smallRun(4)), b(smallRun(4));
     a.run();
-    while (!b.finished()) b.advance(123);
+    while (!b.finished())
+        b.advance(123);
     for (int o = 0; o < kObservableCount; ++o)
         EXPECT_TRUE(sameBits(a.result().estimates[o].mean, b.result().estimates[o].mean));
 }
@@ -64,7 +67,8 @@ TEST(Determinism, ContinuingFromASnapshotIsBitwiseIdentical) {
     for (int o = 0; o < kObservableCount; ++o) {
         EXPECT_TRUE(sameBits(whole.result().estimates[o].mean, second.result().estimates[o].mean))
             << kObservableNames[o];
-        EXPECT_TRUE(sameBits(whole.result().estimates[o].error, second.result().estimates[o].error));
+        EXPECT_TRUE(
+            sameBits(whole.result().estimates[o].error, second.result().estimates[o].error));
     }
     for (std::size_t i = 0; i < whole.state().size(); ++i)
         ASSERT_TRUE(sameBits(whole.state().vx[i], second.state().vx[i]));

@@ -14,9 +14,9 @@ TEST(EnergyBalance, BoundaryPowerEqualsDissipation) {
         double nu, gamma;
         ContactLawKind law;
     };
-    for (const Point p : {Point{0.64, 1e-2, ContactLawKind::Linear},
-                          Point{0.60, 3e-2, ContactLawKind::Linear},
-                          Point{0.66, 1e-2, ContactLawKind::Hertz}}) {
+    for (const Point p :
+         {Point{0.64, 1e-2, ContactLawKind::Linear}, Point{0.60, 3e-2, ContactLawKind::Linear},
+          Point{0.66, 1e-2, ContactLawKind::Hertz}}) {
         SimulationConfig c;
         c.n = 500;
         c.nu = p.nu;

@@ -20,7 +20,9 @@ std::array<double, 3> pairForce(const ParticleState& s, const LeesEdwardsBox& bo
     return {copy.fx[0], copy.fy[0], copy.fz[0]};
 }
 
-double wrapX(double x, double l) { return x - l * std::floor(x / l); }
+double wrapX(double x, double l) {
+    return x - l * std::floor(x / l);
+}
 
 } // namespace
 
@@ -44,7 +46,8 @@ TEST(LeesEdwardsBox, PairAcrossTheZFaceFeelsTheBulkForce) {
         across.x[1] = wrapX(across.x[0] - rel_x + box.offset(), side);
         across.y[1] = across.y[0] - rel_y + side;
         across.z[1] = across.z[0] - rel_z + side;
-        across.vx = {0.011 + box.streamingVelocity(across.z[0]), 0.013 + box.streamingVelocity(across.z[1])};
+        across.vx = {0.011 + box.streamingVelocity(across.z[0]),
+                     0.013 + box.streamingVelocity(across.z[1])};
         across.vy = {-0.02, 0.005};
         across.vz = {0.004, -0.03};
 
@@ -60,7 +63,8 @@ TEST(LeesEdwardsBox, PairAcrossTheZFaceFeelsTheBulkForce) {
         const auto fa = pairForce(across, box);
         const auto fb = pairForce(bulk, box);
         ASSERT_GT(std::abs(fb[0]) + std::abs(fb[2]), 1e-3) << "the pair must be in contact";
-        for (int a = 0; a < 3; ++a) EXPECT_NEAR(fa[a], fb[a], 1e-12) << "step " << k << " axis " << a;
+        for (int a = 0; a < 3; ++a)
+            EXPECT_NEAR(fa[a], fb[a], 1e-12) << "step " << k << " axis " << a;
     }
     EXPECT_GE(wraps_seen, 3);
 }

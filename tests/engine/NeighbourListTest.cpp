@@ -18,7 +18,8 @@ PairSet listedPairs(const NeighbourList& list) {
     for (std::uint32_t i = 0; i + 1 < list.start().size(); ++i)
         for (std::uint32_t k = list.start()[i]; k < list.start()[i + 1]; ++k)
             EXPECT_TRUE(out.insert({i, list.neighbours()[k]}).second);
-    for (const ImagePair& p : list.imagePairs()) EXPECT_TRUE(out.insert({p.i, p.j}).second);
+    for (const ImagePair& p : list.imagePairs())
+        EXPECT_TRUE(out.insert({p.i, p.j}).second);
     EXPECT_EQ(out.size(), list.pairCount()) << "no pair listed twice";
     return out;
 }
@@ -65,7 +66,8 @@ TEST(NeighbourList, CellListAndSkinFindExactlyTheBruteForceContacts) {
         ++checks;
     }
     EXPECT_GT(checks, 40);
-    EXPECT_GT(sim.neighbourList().imagePairs().size(), 100u) << "pairs through the faces are tested too";
+    EXPECT_GT(sim.neighbourList().imagePairs().size(), 100u)
+        << "pairs through the faces are tested too";
     EXPECT_GT(contact_total / checks, 1728u * 2) << "a dense packing has Z > 4";
     EXPECT_GT(sim.neighbourList().builds() - builds_before, 10u) << "the list must be rebuilt";
     EXPECT_GT(sim.box().shearRate() * sim.step() * sim.timeStep(), 3.9) << "several offset wraps";

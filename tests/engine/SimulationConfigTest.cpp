@@ -22,7 +22,9 @@ std::string rejection(const SimulationConfig& c) {
 
 } // namespace
 
-TEST(SimulationConfig, DefaultsAreValid) { EXPECT_EQ(rejection(SimulationConfig{}), ""); }
+TEST(SimulationConfig, DefaultsAreValid) {
+    EXPECT_EQ(rejection(SimulationConfig{}), "");
+}
 
 TEST(SimulationConfig, RejectsBadValuesNamingThem) {
     auto with = [](auto edit) {
@@ -41,12 +43,14 @@ TEST(SimulationConfig, RejectsBadValuesNamingThem) {
     EXPECT_NE(with([](auto& c) { c.dt = 0.0; }).find("dt"), std::string::npos);
     EXPECT_NE(with([](auto& c) { c.dt = -0.01; }).find("dt"), std::string::npos);
     EXPECT_NE(with([](auto& c) { c.dt = 1.0; }).find("does not resolve"), std::string::npos);
-    EXPECT_NE(with([](auto& c) { c.production_strain = 1e-6; }).find("prod-strain"), std::string::npos);
+    EXPECT_NE(with([](auto& c) { c.production_strain = 1e-6; }).find("prod-strain"),
+              std::string::npos);
     EXPECT_NE(with([](auto& c) { c.n = 8; }).find("too small"), std::string::npos);
 }
 
 TEST(SimulationConfig, TheLargestResolvedStepIsAccepted) {
-    for (auto law : {ContactLawKind::Linear, ContactLawKind::Hertz, ContactLawKind::HertzRelative}) {
+    for (auto law :
+         {ContactLawKind::Linear, ContactLawKind::Hertz, ContactLawKind::HertzRelative}) {
         SimulationConfig c;
         c.law = law;
         const double dt_max = maxResolvedTimeStep(c);

@@ -23,9 +23,9 @@ inline std::pair<ParticleState, LeesEdwardsBox> headOnPair(double radius, double
 }
 
 // A relaxed random packing of the paper's mixture, at rest, in an unsheared box.
-inline std::pair<ParticleState, LeesEdwardsBox> relaxedPacking(std::size_t n, double nu,
-                                                               std::uint64_t seed,
-                                                               ContactLawKind law = ContactLawKind::Linear) {
+inline std::pair<ParticleState, LeesEdwardsBox>
+relaxedPacking(std::size_t n, double nu, std::uint64_t seed,
+               ContactLawKind law = ContactLawKind::Linear) {
     ParticleState s;
     const LeesEdwardsBox box = placeRandomly(s, n, nu, seed);
     relaxOverlaps(makeContactLaw(law, 0.0), s, box);
@@ -43,7 +43,8 @@ inline void addRandomVelocities(ParticleState& s, double scale, std::uint64_t se
         s.vz[i] += scale * std::sqrt(3.0) * (2.0 * rng.uniform() - 1.0);
         mx += s.vx[i], my += s.vy[i], mz += s.vz[i];
     }
-    for (std::size_t i = 0; i < n; ++i) s.vx[i] -= mx / n, s.vy[i] -= my / n, s.vz[i] -= mz / n;
+    for (std::size_t i = 0; i < n; ++i)
+        s.vx[i] -= mx / n, s.vy[i] -= my / n, s.vz[i] -= mz / n;
 }
 
 inline double kineticEnergy(const ParticleState& s) {

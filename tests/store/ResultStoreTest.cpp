@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path freshDir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("jamsweep-store-" + name + "-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("jamsweep-store-" + name + "-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -43,7 +44,8 @@ TaskSpec spec(const std::string& key, double nu, double gamma) {
 
 SimulationResult fakeResult(double sigma, double pi) {
     SimulationResult r;
-    for (auto& e : r.estimates) e.mean = 1.0, e.error = 0.1, e.effective_samples = 50, e.converged = true, e.samples = 1000;
+    for (auto& e : r.estimates)
+        e.mean = 1.0, e.error = 0.1, e.effective_samples = 50, e.converged = true, e.samples = 1000;
     r.estimates[kSigma].mean = sigma;
     r.estimates[kSigma].error = sigma * 0.01;
     r.estimates[kPi].mean = pi;
@@ -79,8 +81,8 @@ TEST(ResultStore, RoundTripsTasksAndResultsThroughTheResultsView) {
         EXPECT_EQ(store.retryFailed(c1, 2), 1);
     }
     ResultStore ro = ResultStore::openForReading(db);
-    auto st = ro.database().prepare(
-        "SELECT campaign, sigma, sigma_err, pi, inertial_number, friction, friction_err FROM results ORDER BY campaign");
+    auto st = ro.database().prepare("SELECT campaign, sigma, sigma_err, pi, inertial_number, "
+                                    "friction, friction_err FROM results ORDER BY campaign");
     ASSERT_TRUE(st.step());
     EXPECT_EQ(st.getText(0), "one");
     EXPECT_EQ(st.getDouble(1), 0.003); // exact: REAL round trips doubles
@@ -119,7 +121,8 @@ TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
         ResultStore second = ResultStore::openForWriting(db);
         FAIL() << "a second writer must be refused";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("another jamsweep process"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("another jamsweep process"), std::string::npos)
+            << e.what();
     }
     EXPECT_NO_THROW(ResultStore::openForReading(db)) << "readers are welcome";
 }
@@ -134,12 +137,15 @@ TEST(ResultStore, ANonDatabaseFileIsRefusedAndLeftUntouched) {
     const std::string before = readBytes(db);
     for (int mode = 0; mode < 2; ++mode) {
         try {
-            if (mode == 0) ResultStore::openForWriting(db);
-            else ResultStore::openForReading(db);
+            if (mode == 0)
+                ResultStore::openForWriting(db);
+            else
+                ResultStore::openForReading(db);
             FAIL();
         } catch (const Error& e) {
             EXPECT_EQ(e.code(), ErrorCode::Storage);
-            EXPECT_NE(std::string(e.what()).find("not a jamsweep database"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("not a jamsweep database"), std::string::npos)
+                << e.what();
         }
     }
     EXPECT_EQ(readBytes(db), before);
@@ -176,7 +182,10 @@ TEST(ResultStore, AnotherApplicationsOrAFutureSchemaIsRefusedAndLeftUntouched) {
 
 TEST(ResultStore, ReadOnlyAccessRefusesWrites) {
     const fs::path db = freshDir("ro") / "c.sqlite";
-    { ResultStore s = ResultStore::openForWriting(db); s.upsertCampaign("one", "f", "t", "h"); }
+    {
+        ResultStore s = ResultStore::openForWriting(db);
+        s.upsertCampaign("one", "f", "t", "h");
+    }
     ResultStore ro = ResultStore::openForReading(db);
     EXPECT_THROW(ro.database().exec("DELETE FROM campaigns"), Error);
     EXPECT_EQ(ro.database().queryInt("SELECT count(*) FROM campaigns"), 1);

@@ -43,7 +43,8 @@ gamma = [1e-2, 5e-3, 3e-3]
 )toml";
 
 fs::path makeCampaign(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("jamsweep-resume-" + name + "-" + std::to_string(getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("jamsweep-resume-" + name + "-" + std::to_string(getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "c.toml") << kCampaign;
@@ -54,7 +55,8 @@ pid_t spawnJamsweep(const std::vector<std::string>& args, const fs::path& log) {
     std::vector<std::string> all = {JAMSWEEP_BINARY};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
+    for (auto& a : all)
+        argv.push_back(a.data());
     argv.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
@@ -75,7 +77,8 @@ int waitExit(pid_t pid) {
 }
 
 int runToEnd(const fs::path& dir) {
-    return waitExit(spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt"));
+    return waitExit(
+        spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt"));
 }
 
 std::string slurp(const fs::path& p) {
@@ -138,7 +141,8 @@ TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
     const fs::path dir = makeCampaign("kill");
     int kills = 0;
     for (auto delay : {300ms, 900ms, 1700ms}) {
-        const pid_t pid = spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt");
+        const pid_t pid =
+            spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt");
         std::this_thread::sleep_for(delay);
         if (kill(pid, SIGKILL) == 0) ++kills;
         waitExit(pid);
@@ -148,7 +152,8 @@ TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
     ASSERT_EQ(runToEnd(dir), 0) << slurp(dir / "log.txt");
     const std::string log = slurp(dir / "log.txt");
     EXPECT_NE(log.substr(log_before.size()).find("resumed"), std::string::npos)
-        << "at least one task must continue from a checkpoint:\n" << log;
+        << "at least one task must continue from a checkpoint:\n"
+        << log;
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
     // a rerun of a finished campaign runs nothing
     EXPECT_EQ(runToEnd(dir), 0);
@@ -158,26 +163,30 @@ TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
 TEST(Resume, SigtermCheckpointsQuicklyAndSaysHowToResume) {
     const auto& ref = reference();
     const fs::path dir = makeCampaign("term");
-    const pid_t pid = spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt");
+    const pid_t pid =
+        spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "2"}, dir / "log.txt");
     std::this_thread::sleep_for(800ms);
     const auto t0 = std::chrono::steady_clock::now();
     kill(pid, SIGTERM);
     const int code = waitExit(pid);
-    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LT(took, 3.0);
     const std::string log = slurp(dir / "log.txt");
     if (code != 0) { // it may have finished before the signal on a fast machine
         EXPECT_EQ(code, 128 + SIGTERM) << log;
         EXPECT_NE(log.find("jamsweep resume"), std::string::npos) << log;
     }
-    const pid_t again = spawnJamsweep({"resume", (dir / "resume-test.sqlite").string()}, dir / "log.txt");
+    const pid_t again =
+        spawnJamsweep({"resume", (dir / "resume-test.sqlite").string()}, dir / "log.txt");
     ASSERT_EQ(waitExit(again), 0) << slurp(dir / "log.txt");
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
 }
 
 TEST(Resume, ASecondProcessOnTheSameDatabaseIsRefused) {
     const fs::path dir = makeCampaign("two");
-    const pid_t first = spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "1"}, dir / "log1.txt");
+    const pid_t first =
+        spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "1"}, dir / "log1.txt");
     std::this_thread::sleep_for(400ms);
     const pid_t second = spawnJamsweep({"run", (dir / "c.toml").string()}, dir / "log2.txt");
     const int code = waitExit(second);

@@ -11,11 +11,12 @@ TEST(TaskIdentity, KeyIsStableAndCanonical) {
     c.seed = 2;
     const TaskIdentity id = taskIdentity(c);
     // Fixed text: a change here changes every task's identity and must bump kTaskKeySchema.
-    EXPECT_EQ(id.key,
-              "jamsweep-task-v1;law=linear;n=1728;eta=1.00000000000000000e+00;"
-              "dt=5.00000000000000028e-02;skin=2.00000000000000011e-01;"
-              "equilibrate_strain=2.00000000000000000e+00;production_strain=5.00000000000000000e+00;"
-              "sample_interval=10;nu=6.40000000000000013e-01;gamma=1.00000000000000002e-03;seed=2");
+    EXPECT_EQ(
+        id.key,
+        "jamsweep-task-v1;law=linear;n=1728;eta=1.00000000000000000e+00;"
+        "dt=5.00000000000000028e-02;skin=2.00000000000000011e-01;"
+        "equilibrate_strain=2.00000000000000000e+00;production_strain=5.00000000000000000e+00;"
+        "sample_interval=10;nu=6.40000000000000013e-01;gamma=1.00000000000000002e-03;seed=2");
     EXPECT_EQ(id.hash, fnv1aHex(id.key));
     EXPECT_EQ(id.hash.size(), 16u);
     // an explicit dt equal to the default is the same task
@@ -48,6 +49,6 @@ TEST(TaskIdentity, ComputedAndTypedGridValuesAgree) {
     EXPECT_NE(0.1 + 0.2, 0.3) << "the case canonicalisation exists for";
     EXPECT_EQ(canonicalGridValue(0.1 + 0.2), 0.3);
     EXPECT_EQ(canonicalGridValue(std::pow(10.0, -1.5)), canonicalGridValue(0.0316227766017));
-    EXPECT_EQ(fnv1aHex(""), "cbf29ce484222325"); // the FNV-1a offset basis
+    EXPECT_EQ(fnv1aHex(""), "cbf29ce484222325");  // the FNV-1a offset basis
     EXPECT_EQ(fnv1aHex("a"), "af63dc4c8601ec8c"); // published test vector
 }
