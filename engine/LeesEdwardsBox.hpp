@@ -46,10 +46,10 @@ public:
     // particle crosses a z face. Returns false when the particle moved more than one box length.
     bool wrap(double& x, double& y, double& z, double& vx) const noexcept {
         if (z >= m_lz || z < 0.0) {
-            const double nz = std::floor(z / m_lz);
+            double nz = std::floor(z / m_lz);
             if (std::abs(nz) > 1.0) return false;
             z -= nz * m_lz;
-            if (z >= m_lz) z -= m_lz; // guards the rounding of z == -tiny
+            if (z >= m_lz) z -= m_lz, nz += 1.0; // z = -tiny rounds to Lz: it is at 0, unshifted
             x -= nz * m_offset;
             vx -= nz * m_shear_rate * m_lz;
         }

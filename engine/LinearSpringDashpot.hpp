@@ -25,12 +25,12 @@ public:
     double elasticEnergy(double delta, double /*rsum*/) const noexcept {
         return 0.5 * m_k * delta * delta;
     }
-    // Duration of a binary collision of two particles of mass 1 (reduced mass 1/2): pi/omega with
-    // omega^2 = k/m_eff - (eta/(2 m_eff))^2. Independent of the impact speed.
+    // Duration of an undamped binary collision of two particles of mass 1 (reduced mass 1/2):
+    // pi sqrt(m_eff/k). Damping only lengthens it, and the dashpot has its own limit
+    // (maxResolvedTimeStep), so this is the time the step must resolve.
     double contactTime(double /*impact_speed*/, double /*rsum*/) const noexcept {
         const double m_eff = 0.5;
-        const double w2 = m_k / m_eff - std::pow(m_eta / (2.0 * m_eff), 2);
-        return w2 > 0.0 ? M_PI / std::sqrt(w2) : M_PI * std::sqrt(m_eff / m_k);
+        return M_PI * std::sqrt(m_eff / m_k);
     }
 
 private:

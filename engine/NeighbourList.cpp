@@ -5,6 +5,30 @@
 
 namespace jamsweep {
 
+namespace {
+
+struct CellGrid {
+    int nx = 0, ny = 0, nz = 0;
+    bool usable() const { return nx >= 3 && ny >= 3 && nz >= 3; }
+};
+
+// Cells at least `range` wide; in a dilute box there would be far more cells than particles (and
+// memory to match), so their number is capped at about 2N by making them wider.
+CellGrid cellGrid(const LeesEdwardsBox& box, double range, std::size_t n) {
+    double nx = std::floor(box.lx() / range), ny = std::floor(box.ly() / range),
+           nz = std::floor(box.lz() / range);
+    const double cap = std::max(27.0, 2.0 * static_cast<double>(n));
+    if (nx * ny * nz > cap) {
+        const double shrink = std::cbrt(nx * ny * nz / cap);
+        nx = std::max(3.0, std::floor(nx / shrink));
+        ny = std::max(3.0, std::floor(ny / shrink));
+        nz = std::max(3.0, std::floor(nz / shrink));
+    }
+    return {static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz)};
+}
+
+} // namespace
+
 // Each pair is listed within its own contact distance plus the skin: in the four-size mixture
 // that lists about half as many pairs as one range for all.
 double NeighbourList::pairRange2(const ParticleState& s, std::size_t i, std::size_t j) const {
@@ -43,10 +67,9 @@ void NeighbourList::consider(const ParticleState& s, const LeesEdwardsBox& box, 
 
 std::vector<std::uint32_t> NeighbourList::spatialOrder(const ParticleState& s,
                                                        const LeesEdwardsBox& box) const {
-    const int ncx = static_cast<int>(box.lx() / m_range);
-    const int ncy = static_cast<int>(box.ly() / m_range);
-    const int ncz = static_cast<int>(box.lz() / m_range);
-    if (ncx < 3 || ncy < 3 || ncz < 3) return {};
+    const CellGrid grid = cellGrid(box, m_range, s.size());
+    if (!grid.usable()) return {};
+    const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const std::size_t n = s.size();
     const double wx = box.lx() / ncx, wy = box.ly() / ncy, wz = box.lz() / ncz;
     const std::size_t ncells = static_cast<std::size_t>(ncx) * ncy * ncz;
@@ -83,13 +106,12 @@ void NeighbourList::buildBruteForce(const ParticleState& s, const LeesEdwardsBox
 }
 
 void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
-    const int ncx = static_cast<int>(box.lx() / m_range);
-    const int ncy = static_cast<int>(box.ly() / m_range);
-    const int ncz = static_cast<int>(box.lz() / m_range);
-    if (ncx < 3 || ncy < 3 || ncz < 3) {
+    const CellGrid grid = cellGrid(box, m_range, s.size());
+    if (!grid.usable()) {
         buildBruteForce(s, box);
         return;
     }
+    const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const std::size_t n = s.size();
     const double wx = box.lx() / ncx, wy = box.ly() / ncy, wz = box.lz() / ncz;
     const std::size_t ncells = static_cast<std::size_t>(ncx) * ncy * ncz;

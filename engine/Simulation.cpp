@@ -180,21 +180,21 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
     const double shear = m_box.shearRate();
     const double half_lz = 0.5 * m_box.lz();
     const double max_step2 = 0.25 * m_list.skin() * m_list.skin();
-    double* __restrict x = s.x.data();
-    double* __restrict y = s.y.data();
-    double* __restrict z = s.z.data();
-    double* __restrict vx = s.vx.data();
-    double* __restrict vy = s.vy.data();
-    double* __restrict vz = s.vz.data();
-    const double* __restrict fx = s.fx.data();
-    const double* __restrict fy = s.fy.data();
-    const double* __restrict fz = s.fz.data();
-    double* __restrict px = m_dx.data();
-    double* __restrict py = m_dy.data();
-    double* __restrict pz = m_dz.data();
-    double* __restrict ux = m_ux.data();
-    double* __restrict uy = m_uy.data();
-    double* __restrict uz = m_uz.data();
+    double* x = s.x.data();
+    double* y = s.y.data();
+    double* z = s.z.data();
+    double* vx = s.vx.data();
+    double* vy = s.vy.data();
+    double* vz = s.vz.data();
+    const double* fx = s.fx.data();
+    const double* fy = s.fy.data();
+    const double* fz = s.fz.data();
+    double* px = m_dx.data();
+    double* py = m_dy.data();
+    double* pz = m_dz.data();
+    double* ux = m_ux.data();
+    double* uy = m_uy.data();
+    double* uz = m_uz.data();
     ContactSums sums;
 
     for (std::uint64_t k = 0; k < steps; ++k) {

@@ -43,7 +43,13 @@ double maxResolvedTimeStep(const SimulationConfig& c) {
     const ContactLaw law = makeContactLaw(c.law, c.eta);
     const double tc =
         std::visit([&](const auto& l) { return l.contactTime(impact_speed, rsum_min); }, law);
-    return tc / 10.0;
+    // The explicit dashpot relaxes a relative velocity at the rate eta/m_eff per contact, several
+    // contacts at once in a packing; an explicit step is stable only well below m_eff/eta. At
+    // eta = 10, runs at nu = 0.66 blow up at dt = 0.02 (dt eta/m_eff = 0.4) and are stable at
+    // dt = 0.015; the limit 0.2 m_eff/eta (0.01 there, 0.1 at eta = 1) keeps a factor 1.5.
+    const double m_eff = 0.5;
+    const double dashpot = c.eta > 0.0 ? 0.2 * m_eff / c.eta : tc;
+    return std::min(tc / 10.0, dashpot);
 }
 
 double effectiveTimeStep(const SimulationConfig& c) {
@@ -62,7 +68,8 @@ void validate(const SimulationConfig& c) {
     const double dt = effectiveTimeStep(c);
     const double dt_max = maxResolvedTimeStep(c);
     require(dt <= dt_max, "dt = " + fmt(dt) + " does not resolve a contact (law " +
-                              std::string(lawName(c.law)) + " needs dt <= " + fmt(dt_max) + ")");
+                              std::string(lawName(c.law)) + " with eta = " + fmt(c.eta) +
+                              " needs dt <= " + fmt(dt_max) + ")");
     require(std::isfinite(c.equilibrate_strain) && c.equilibrate_strain >= 0.0,
             "equil-strain must be >= 0, got " + fmt(c.equilibrate_strain));
     require(std::isfinite(c.production_strain) && c.production_strain > 0.0,
@@ -73,11 +80,11 @@ void validate(const SimulationConfig& c) {
     require(side > 2.0 * (1.0 + c.skin), "the box (side " + fmt(side) +
                                              ") is too small for n = " + std::to_string(c.n) +
                                              ": it must exceed twice the neighbour range");
+    const double steps = (c.equilibrate_strain + c.production_strain) / (c.shear_rate * dt);
+    require(steps < 1e13, "the run would take " + fmt(steps) + " steps: gamma or dt is too small");
     require(productionSteps(c) / sampleInterval(c) >= 64,
             "prod-strain = " + fmt(c.production_strain) +
                 " is too short: it gives fewer than 64 samples for the error estimate");
-    const double steps = (c.equilibrate_strain + c.production_strain) / (c.shear_rate * dt);
-    require(steps < 1e13, "the run would take " + fmt(steps) + " steps: gamma or dt is too small");
 }
 
 std::uint64_t equilibrationSteps(const SimulationConfig& c) {

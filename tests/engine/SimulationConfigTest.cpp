@@ -62,6 +62,46 @@ TEST(SimulationConfig, TheLargestResolvedStepIsAccepted) {
     }
 }
 
+// Strong damping limits the step on its own: a run at eta = 10 and dt = 0.05 blows up (the
+// dashpot relaxes relative velocities at eta/m_eff = 20 per unit time), so it is refused.
+TEST(SimulationConfig, StrongDampingNeedsASmallerStep) {
+    SimulationConfig c;
+    c.eta = 10.0;
+    EXPECT_NE(rejection(c).find("dt"), std::string::npos);
+    c.dt = 0.02;
+    EXPECT_EQ(rejection(c), "");
+    c.eta = 1.41; // close to critical damping of a pair, where the damped contact time diverges
+    c.dt = 2.5;
+    EXPECT_NE(rejection(c), "");
+}
+
+// With a step just inside the limit, strong damping runs stably.
+TEST(Simulation, StrongDampingAtTheLimitDoesNotBlowUp) {
+    SimulationConfig c;
+    c.n = 256;
+    c.nu = 0.64;
+    c.eta = 10.0;
+    c.shear_rate = 2e-2;
+    c.equilibrate_strain = 0.2;
+    c.production_strain = 0.5;
+    c.dt = maxResolvedTimeStep(c);
+    Simulation sim(c);
+    const SimulationResult r = sim.run();
+    EXPECT_GT(r[kSigma].mean, 0.0);
+}
+
+// A dilute box has far more cells than particles; their number is capped.
+TEST(Simulation, DiluteBoxesRunInLittleMemory) {
+    SimulationConfig c;
+    c.n = 32;
+    c.nu = 1e-6;
+    c.shear_rate = 0.1;
+    c.equilibrate_strain = 0.1;
+    c.production_strain = 1.0;
+    Simulation sim(c);
+    EXPECT_NO_THROW(sim.run());
+}
+
 // A run that blows up is an error, never a result.
 TEST(Simulation, BlowUpIsReportedNotAveraged) {
     SimulationConfig c;
