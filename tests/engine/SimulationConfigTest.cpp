@@ -62,13 +62,13 @@ TEST(SimulationConfig, TheLargestResolvedStepIsAccepted) {
     }
 }
 
-// Strong damping limits the step on its own: a run at eta = 10 and dt = 0.05 blows up (the
-// dashpot relaxes relative velocities at eta/m_eff = 20 per unit time), so it is refused.
+// Strong damping limits the step on its own: at eta = 10 runs blow up from dt = 0.02 on (the
+// dashpot relaxes relative velocities at eta/m_eff = 20 per unit time), so dt > 0.01 is refused.
 TEST(SimulationConfig, StrongDampingNeedsASmallerStep) {
     SimulationConfig c;
     c.eta = 10.0;
     EXPECT_NE(rejection(c).find("dt"), std::string::npos);
-    c.dt = 0.02;
+    c.dt = 0.01;
     EXPECT_EQ(rejection(c), "");
     c.eta = 1.41; // close to critical damping of a pair, where the damped contact time diverges
     c.dt = 2.5;
