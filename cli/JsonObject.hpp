@@ -20,6 +20,10 @@ class JsonObject {
 public:
     JsonObject& add(std::string_view key, double v) { return raw(key, formatDouble(v)); }
     JsonObject& add(std::string_view key, std::uint64_t v) { return raw(key, std::to_string(v)); }
+    JsonObject& addInteger(std::string_view key, std::int64_t v) {
+        return raw(key, std::to_string(v));
+    }
+    JsonObject& addNull(std::string_view key) { return raw(key, "null"); }
     JsonObject& add(std::string_view key, bool v) { return raw(key, v ? "true" : "false"); }
     JsonObject& add(std::string_view key, std::string_view v) {
         std::string quoted = "\"";

@@ -91,9 +91,9 @@ void print(sql::Statement& st, const std::string& format) {
                 if (c.type == SQLITE_FLOAT)
                     j.add(names[i], c.d);
                 else if (c.type == SQLITE_INTEGER)
-                    j.add(names[i], static_cast<double>(c.i));
+                    j.addInteger(names[i], c.i);
                 else if (c.type == SQLITE_NULL)
-                    j.add(names[i], std::numeric_limits<double>::quiet_NaN());
+                    j.addNull(names[i]);
                 else
                     j.add(names[i], c.s);
             }
@@ -136,9 +136,9 @@ void addQueryCommand(CLI::App& app) {
     cmd->add_option("--gamma-min", opt->gamma_min, "Smallest Gamma");
     cmd->add_option("--gamma-max", opt->gamma_max, "Largest Gamma");
     cmd->add_option("--sql", opt->sql, "A read-only SQL statement instead of the filters");
-    cmd->callback([opt]() {
+    cmd->callback([opt, cmd]() {
         ResultStore store = ResultStore::openForReading(resolveDatabase(opt->target, opt->db));
-        if (!opt->sql.empty()) {
+        if (cmd->count("--sql") > 0) {
             auto st = store.database().prepare(opt->sql);
             print(st, opt->format);
             return;

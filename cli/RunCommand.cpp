@@ -49,6 +49,11 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
             "from an interrupted process, %zu retried); database %s\n",
             campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
             prepared.open.size(), prepared.interrupted_reset, prepared.retried, db_path.c_str());
+        if (prepared.unlinked > 0)
+            std::printf("campaign %s: %zu tasks of an earlier version of the file are no longer in "
+                        "it (their results stay in the database, outside this campaign)\n",
+                        campaign.name.c_str(), prepared.unlinked);
+        if (prepared.failed > 0) exit_code = 3;
         if (prepared.open.empty()) continue;
         SweepOptions so;
         so.threads = opt.threads;

@@ -86,10 +86,19 @@ int Database::changes() const {
 }
 
 Statement::Statement(sqlite3* db, const std::string& sql) : m_db(db), m_sql(sql) {
+    const char* tail = nullptr;
     const int rc =
-        sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &m_stmt, nullptr);
+        sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &m_stmt, &tail);
     if (rc != SQLITE_OK)
         fail(db, rc, sqlite3_db_filename(db, "main") ? sqlite3_db_filename(db, "main") : "sqlite");
+    // A statement is one statement: silently ignoring the rest would surprise.
+    if (!m_stmt) throw Error(ErrorCode::InvalidInput, "empty SQL statement");
+    for (const char* c = tail; c && *c; ++c)
+        if (*c != ' ' && *c != '\t' && *c != '\n' && *c != '\r' && *c != ';') {
+            sqlite3_finalize(m_stmt);
+            m_stmt = nullptr;
+            throw Error(ErrorCode::InvalidInput, "one SQL statement at a time, not '" + sql + "'");
+        }
 }
 
 Statement::~Statement() {

@@ -141,7 +141,15 @@ ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
     if (!exists && !path.parent_path().empty() &&
         !std::filesystem::is_directory(path.parent_path(), ec))
         throw Error(ErrorCode::Storage, path.string() + ": the directory does not exist");
-    store.m_lock = std::make_unique<ProcessLock>(path);
+    if (exists && std::filesystem::file_size(path, ec) > 0) {
+        // Refuse a foreign file before anything is created beside it (the lock file).
+        ResultStore probe;
+        probe.m_path = path;
+        probe.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
+        probe.checkSchema(false);
+    }
+    // One lock per file, whatever path or link names it.
+    store.m_lock = std::make_unique<ProcessLock>(std::filesystem::weakly_canonical(path, ec));
     store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadWriteCreate);
     store.checkSchema(true);
     store.m_db->exec(
@@ -317,6 +325,20 @@ std::vector<CampaignStatus> ResultStore::status() {
         out.push_back(s);
     }
     return out;
+}
+
+int ResultStore::unlinkTasksNotIn(std::int64_t campaign_id, const std::vector<std::string>& keys) {
+    sql::Transaction tx(*m_db);
+    m_db->exec("CREATE TEMP TABLE IF NOT EXISTS current_keys (key TEXT PRIMARY KEY); DELETE FROM current_keys;");
+    auto ins = m_db->prepare("INSERT OR IGNORE INTO current_keys(key) VALUES (?)");
+    for (const std::string& k : keys) ins.bind(1, k).run();
+    auto del = m_db->prepare("DELETE FROM campaign_tasks WHERE campaign_id = ? AND task_id IN "
+                             "(SELECT id FROM tasks WHERE key NOT IN (SELECT key FROM current_keys))");
+    del.bind(1, campaign_id).run();
+    const int n = m_db->changes();
+    m_db->exec("DELETE FROM current_keys");
+    tx.commit();
+    return n;
 }
 
 int ResultStore::resetInterrupted() {

@@ -64,6 +64,9 @@ public:
     std::int64_t addTask(std::int64_t campaign_id, const TaskSpec& spec);
 
     std::vector<TaskRow> campaignTasks(std::int64_t campaign_id);
+    // Drops the campaign's links to tasks whose keys are not listed (an edited campaign file);
+    // the tasks and their results stay in the database. Returns how many were dropped.
+    int unlinkTasksNotIn(std::int64_t campaign_id, const std::vector<std::string>& keys);
     std::vector<StoredCampaign> campaigns();
     std::vector<CampaignStatus> status();
 

@@ -35,8 +35,12 @@ PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign) {
     p.interrupted_reset = static_cast<std::size_t>(store.resetInterrupted());
     p.campaign_id = store.upsertCampaign(campaign.name, campaign.path.string(), campaign.text,
                                          fnv1aHex(campaign.text));
-    for (const TaskSpec& spec : specs)
+    std::vector<std::string> keys;
+    for (const TaskSpec& spec : specs) {
         store.addTask(p.campaign_id, spec);
+        keys.push_back(spec.key);
+    }
+    p.unlinked = static_cast<std::size_t>(store.unlinkTasksNotIn(p.campaign_id, keys));
     p.retried = static_cast<std::size_t>(store.retryFailed(p.campaign_id, campaign.max_attempts));
     for (TaskRow& row : store.campaignTasks(p.campaign_id)) {
         ++p.total;

@@ -20,6 +20,7 @@ struct PreparedCampaign {
     std::int64_t campaign_id = 0;
     std::vector<TaskRow> open; // pending after the resets, to run now
     std::size_t total = 0, done = 0, failed = 0, interrupted_reset = 0, retried = 0;
+    std::size_t unlinked = 0; // tasks of an earlier version of the file that it no longer has
 };
 
 PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign);

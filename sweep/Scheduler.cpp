@@ -51,7 +51,7 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
     tbb::task_group group;
     auto worker = [&]() {
         for (;;) {
-            if (stop.load()) break;
+            if (stop.load() || stopRequested()) break;
             const std::size_t i = next.fetch_add(1);
             if (i >= tasks.size()) break;
             events.push({Event::Kind::Started, i, {}});

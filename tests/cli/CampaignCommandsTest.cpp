@@ -111,9 +111,28 @@ TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
         sh("run " + (d / "c.toml").string() + " --db " + (d / "precious.txt").string());
     EXPECT_NE(o.exit_code, 0);
     EXPECT_NE(o.out.find("not a jamsweep database"), std::string::npos) << o.out;
+    EXPECT_FALSE(fs::exists(d / "precious.txt.lock")) << "nothing may be created beside it";
     std::ifstream in(d / "precious.txt");
     std::string content((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(content, "my thesis\n");
+}
+
+TEST(RunCommand, AnEditedCampaignDropsThePointsItNoLongerHas) {
+    const fs::path d = freshDir("edit");
+    std::string text = kSmall;
+    std::ofstream(d / "small.toml") << text;
+    ASSERT_EQ(sh("run " + (d / "small.toml").string()).exit_code, 0);
+    text.replace(text.find("nu = [0.60, 0.64]"), 17, "nu = [0.64]");
+    std::ofstream(d / "small.toml") << text;
+    const Outcome o = sh("run " + (d / "small.toml").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_NE(o.out.find("2 tasks of an earlier version"), std::string::npos) << o.out;
+    const Outcome q = sh("query " + (d / "small.sqlite").string() +
+                         " --format csv --sql \"SELECT count(*) AS n FROM results\"");
+    EXPECT_EQ(q.out, "n\n2\n");
+    const Outcome all = sh("query " + (d / "small.sqlite").string() +
+                           " --format csv --sql \"SELECT count(*) AS n FROM task_results\"");
+    EXPECT_EQ(all.out, "n\n4\n") << "the dropped points' results are kept";
 }
 
 TEST(QueryCommand, CsvHasTheResultsColumnsAndFullPrecision) {
@@ -158,6 +177,13 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
             .out,
         "n\n4\n");
     EXPECT_EQ(fs::last_write_time(db), before);
+    for (const char* bad : {"\"\"", "\"SELECT 1; SELECT 2\""}) {
+        const Outcome o = sh("query " + db.string() + " --sql " + bad);
+        EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.out;
+        EXPECT_EQ(lines(o.out), 1) << o.out;
+    }
+    EXPECT_EQ(sh("query " + db.string() + " --format json --sql \"SELECT 9223372036854775807 AS big\"").out,
+              "[\n{\"big\": 9223372036854775807}\n]\n");
 }
 
 TEST(StatusCommand, CountsByStatus) {

@@ -44,9 +44,22 @@ TEST(BlockingAccumulator, UncorrelatedSeriesKeepsTheNaiveError) {
     EXPECT_NEAR(est.mean, 0.5, 5 * exact);
 }
 
-TEST(BlockingAccumulator, ShortSeriesIsNotConverged) {
+// A random walk is correlated over its whole length: no block size reaches the plateau, so the
+// estimate is flagged and its error is the largest blocked one, far above the naive error.
+TEST(BlockingAccumulator, ARandomWalkIsNotConverged) {
+    Random rng(5);
     BlockingAccumulator acc;
-    for (int t = 0; t < 10; ++t)
-        acc.add(t); // a trend: strongly correlated, few samples
-    EXPECT_FALSE(acc.estimate().converged);
+    double x = 0.0;
+    const int n = 4096;
+    double sum = 0, sum2 = 0;
+    for (int t = 0; t < n; ++t) {
+        x += rng.uniform() - 0.5;
+        acc.add(x);
+        sum += x, sum2 += x * x;
+    }
+    const Estimate e = acc.estimate();
+    const double naive = std::sqrt((sum2 / n - (sum / n) * (sum / n)) / (n - 1));
+    EXPECT_FALSE(e.converged);
+    EXPECT_GT(e.error, 5.0 * naive);
+    EXPECT_LT(e.effective_samples, n / 25.0);
 }

@@ -1,10 +1,13 @@
 // The cell list with its Verlet skin against the O(N^2) search, during a long sheared run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <utility>
 
 #include "TestSystems.hpp"
+#include "engine/ContactForces.hpp"
 
 using namespace jamsweep;
 
@@ -36,6 +39,26 @@ PairSet contacts(const NeighbourList& list, const ParticleState& s, const LeesEd
     return out;
 }
 
+// Contact forces by brute force: every pair, nearest image from the box alone (no list, no stored
+// image shifts), the linear law written out. The oracle for the list-based pair loop.
+std::vector<double> bruteForceForces(const ParticleState& s, const LeesEdwardsBox& box, double eta) {
+    std::vector<double> f(3 * s.size(), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = i + 1; j < s.size(); ++j) {
+            double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+            double dvx = s.vx[i] - s.vx[j];
+            box.minimumImage(dx, dy, dz, dvx);
+            const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+            const double delta = s.radius[i] + s.radius[j] - r;
+            if (delta <= 0.0) continue;
+            const double vn = (dvx * dx + (s.vy[i] - s.vy[j]) * dy + (s.vz[i] - s.vz[j]) * dz) / r;
+            const double fn = delta - eta * vn; // k = 1
+            const double c[3] = {fn * dx / r, fn * dy / r, fn * dz / r};
+            for (int a = 0; a < 3; ++a) f[3 * i + a] += c[a], f[3 * j + a] -= c[a];
+        }
+    return f;
+}
+
 } // namespace
 
 TEST(NeighbourList, CellListAndSkinFindExactlyTheBruteForceContacts) {
@@ -62,6 +85,16 @@ TEST(NeighbourList, CellListAndSkinFindExactlyTheBruteForceContacts) {
         NeighbourList fresh(0.5, c.skin);
         fresh.build(s, sim.box());
         EXPECT_EQ(listedPairs(fresh), listedPairs(brute)) << "step " << sim.step();
+        // and the forces through the aged list, image shifts and all, are the brute-force ones
+        ParticleState copy = s;
+        computeContactForces<LinearSpringDashpot, false>(LinearSpringDashpot({1.0, c.eta}), copy,
+                                                         sim.box(), sim.neighbourList(), nullptr);
+        const std::vector<double> f = bruteForceForces(s, sim.box(), c.eta);
+        double worst = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i)
+            worst = std::max({worst, std::abs(copy.fx[i] - f[3 * i]), std::abs(copy.fy[i] - f[3 * i + 1]),
+                              std::abs(copy.fz[i] - f[3 * i + 2])});
+        EXPECT_LT(worst, 1e-12) << "step " << sim.step();
         contact_total += expected.size();
         ++checks;
     }

@@ -26,7 +26,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Six tasks of about half a second each on one core.
+// Twelve tasks of about half a second each on one core.
 const char* kCampaign = R"toml(
 [campaign]
 name = "resume-test"
@@ -34,7 +34,7 @@ name = "resume-test"
 n = 500
 [run]
 equilibrate_strain = 0.5
-production_strain = 1.5
+production_strain = 3.0
 seeds = [1, 2]
 checkpoint_interval_s = 0.1
 [grid]
