@@ -1,8 +1,9 @@
 #pragma once
 // Particle state as a structure of arrays. All particles have the same mass m = 1, so mass is not
 // stored. Positions are put back into the primary box [0, L)^3 at neighbour-list builds; between
-// builds they may drift outside it (see docs/engine.md); velocities are lab-frame velocities. The engine reorders particles in
-// memory to keep neighbours close; id is each particle's original index.
+// builds they may drift outside it (see docs/engine.md); velocities are lab-frame velocities. The
+// engine reorders particles in memory to keep neighbours close; id is each particle's original
+// index.
 #include <cstddef>
 #include <cstdint>
 #include <numeric>

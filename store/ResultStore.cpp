@@ -329,11 +329,14 @@ std::vector<CampaignStatus> ResultStore::status() {
 
 int ResultStore::unlinkTasksNotIn(std::int64_t campaign_id, const std::vector<std::string>& keys) {
     sql::Transaction tx(*m_db);
-    m_db->exec("CREATE TEMP TABLE IF NOT EXISTS current_keys (key TEXT PRIMARY KEY); DELETE FROM current_keys;");
+    m_db->exec("CREATE TEMP TABLE IF NOT EXISTS current_keys (key TEXT PRIMARY KEY); DELETE FROM "
+               "current_keys;");
     auto ins = m_db->prepare("INSERT OR IGNORE INTO current_keys(key) VALUES (?)");
-    for (const std::string& k : keys) ins.bind(1, k).run();
-    auto del = m_db->prepare("DELETE FROM campaign_tasks WHERE campaign_id = ? AND task_id IN "
-                             "(SELECT id FROM tasks WHERE key NOT IN (SELECT key FROM current_keys))");
+    for (const std::string& k : keys)
+        ins.bind(1, k).run();
+    auto del =
+        m_db->prepare("DELETE FROM campaign_tasks WHERE campaign_id = ? AND task_id IN "
+                      "(SELECT id FROM tasks WHERE key NOT IN (SELECT key FROM current_keys))");
     del.bind(1, campaign_id).run();
     const int n = m_db->changes();
     m_db->exec("DELETE FROM current_keys");

@@ -1,6 +1,7 @@
 #pragma once
 // The HDF5 file of one task: its parameters, the time series of its samples and, while the task is
-// unfinished, the checkpoint it resumes from (a finished task's file keeps its final state). The layout (H5MD-style) is in docs/runfile.md.
+// unfinished, the checkpoint it resumes from (a finished task's file keeps its final state). The
+// layout (H5MD-style) is in docs/runfile.md.
 #include <array>
 #include <cstdint>
 #include <filesystem>

@@ -182,8 +182,10 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
         EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.out;
         EXPECT_EQ(lines(o.out), 1) << o.out;
     }
-    EXPECT_EQ(sh("query " + db.string() + " --format json --sql \"SELECT 9223372036854775807 AS big\"").out,
-              "[\n{\"big\": 9223372036854775807}\n]\n");
+    EXPECT_EQ(
+        sh("query " + db.string() + " --format json --sql \"SELECT 9223372036854775807 AS big\"")
+            .out,
+        "[\n{\"big\": 9223372036854775807}\n]\n");
 }
 
 TEST(StatusCommand, CountsByStatus) {

@@ -41,7 +41,8 @@ PairSet contacts(const NeighbourList& list, const ParticleState& s, const LeesEd
 
 // Contact forces by brute force: every pair, nearest image from the box alone (no list, no stored
 // image shifts), the linear law written out. The oracle for the list-based pair loop.
-std::vector<double> bruteForceForces(const ParticleState& s, const LeesEdwardsBox& box, double eta) {
+std::vector<double> bruteForceForces(const ParticleState& s, const LeesEdwardsBox& box,
+                                     double eta) {
     std::vector<double> f(3 * s.size(), 0.0);
     for (std::size_t i = 0; i < s.size(); ++i)
         for (std::size_t j = i + 1; j < s.size(); ++j) {
@@ -54,7 +55,8 @@ std::vector<double> bruteForceForces(const ParticleState& s, const LeesEdwardsBo
             const double vn = (dvx * dx + (s.vy[i] - s.vy[j]) * dy + (s.vz[i] - s.vz[j]) * dz) / r;
             const double fn = delta - eta * vn; // k = 1
             const double c[3] = {fn * dx / r, fn * dy / r, fn * dz / r};
-            for (int a = 0; a < 3; ++a) f[3 * i + a] += c[a], f[3 * j + a] -= c[a];
+            for (int a = 0; a < 3; ++a)
+                f[3 * i + a] += c[a], f[3 * j + a] -= c[a];
         }
     return f;
 }
@@ -92,7 +94,8 @@ TEST(NeighbourList, CellListAndSkinFindExactlyTheBruteForceContacts) {
         const std::vector<double> f = bruteForceForces(s, sim.box(), c.eta);
         double worst = 0.0;
         for (std::size_t i = 0; i < s.size(); ++i)
-            worst = std::max({worst, std::abs(copy.fx[i] - f[3 * i]), std::abs(copy.fy[i] - f[3 * i + 1]),
+            worst = std::max({worst, std::abs(copy.fx[i] - f[3 * i]),
+                              std::abs(copy.fy[i] - f[3 * i + 1]),
                               std::abs(copy.fz[i] - f[3 * i + 2])});
         EXPECT_LT(worst, 1e-12) << "step " << sim.step();
         contact_total += expected.size();
