@@ -9,7 +9,21 @@ namespace {
 
 struct CellGrid {
     int nx = 0, ny = 0, nz = 0;
+    double wx = 0, wy = 0, wz = 0; // cell sides
     bool usable() const { return nx >= 3 && ny >= 3 && nz >= 3; }
+    std::size_t cells() const { return static_cast<std::size_t>(nx) * ny * nz; }
+    std::uint32_t index(int ix, int iy, int iz) const {
+        return static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny + iy) * nx + ix);
+    }
+    // The cell of particle i. Positions may lie outside the box (they are wrapped only at list
+    // builds); the cell is that of the wrapped position, which across z shifts x by the offset.
+    std::uint32_t cellOf(const ParticleState& s, std::size_t i, const LeesEdwardsBox& box) const {
+        double x = s.x[i], y = s.y[i], z = s.z[i], vx = 0.0;
+        box.wrap(x, y, z, vx);
+        return index(std::clamp(static_cast<int>(x / wx), 0, nx - 1),
+                     std::clamp(static_cast<int>(y / wy), 0, ny - 1),
+                     std::clamp(static_cast<int>(z / wz), 0, nz - 1));
+    }
 };
 
 // Cells at least `range` wide; in a dilute box there would be far more cells than particles (and
@@ -24,7 +38,9 @@ CellGrid cellGrid(const LeesEdwardsBox& box, double range, std::size_t n) {
         ny = std::max(3.0, std::floor(ny / shrink));
         nz = std::max(3.0, std::floor(nz / shrink));
     }
-    return {static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz)};
+    CellGrid g{static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz), 0, 0, 0};
+    g.wx = box.lx() / g.nx, g.wy = box.ly() / g.ny, g.wz = box.lz() / g.nz;
+    return g;
 }
 
 } // namespace
@@ -69,18 +85,11 @@ std::vector<std::uint32_t> NeighbourList::spatialOrder(const ParticleState& s,
                                                        const LeesEdwardsBox& box) const {
     const CellGrid grid = cellGrid(box, m_range, s.size());
     if (!grid.usable()) return {};
-    const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const std::size_t n = s.size();
-    const double wx = box.lx() / ncx, wy = box.ly() / ncy, wz = box.lz() / ncz;
-    const std::size_t ncells = static_cast<std::size_t>(ncx) * ncy * ncz;
+    const std::size_t ncells = grid.cells();
     std::vector<std::uint32_t> cell(n), count(ncells + 1, 0), order(n);
     for (std::size_t i = 0; i < n; ++i) {
-        double x = s.x[i], y = s.y[i], z = s.z[i], vx = 0.0;
-        box.wrap(x, y, z, vx);
-        const int ix = std::clamp(static_cast<int>(x / wx), 0, ncx - 1);
-        const int iy = std::clamp(static_cast<int>(y / wy), 0, ncy - 1);
-        const int iz = std::clamp(static_cast<int>(z / wz), 0, ncz - 1);
-        cell[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix);
+        cell[i] = grid.cellOf(s, i, box);
         ++count[cell[i] + 1];
     }
     for (std::size_t c = 0; c < ncells; ++c)
@@ -113,25 +122,16 @@ void NeighbourList::build(const ParticleState& s, const LeesEdwardsBox& box) {
     }
     const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const std::size_t n = s.size();
-    const double wx = box.lx() / ncx, wy = box.ly() / ncy, wz = box.lz() / ncz;
-    const std::size_t ncells = static_cast<std::size_t>(ncx) * ncy * ncz;
-    auto cellIndex = [&](int ix, int iy, int iz) {
-        return static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix);
-    };
+    const double wx = grid.wx;
+    const std::size_t ncells = grid.cells();
+    auto cellIndex = [&](int ix, int iy, int iz) { return grid.index(ix, iy, iz); };
     auto wrapIndex = [](int i, int nc) { return ((i % nc) + nc) % nc; };
 
     // Counting sort of particles into cells; within a cell particles keep index order.
     m_cell_of.resize(n);
     m_cell_start.assign(ncells + 1, 0);
-    // Positions may lie slightly outside the box (they are wrapped only at builds); the cell is
-    // that of the wrapped position. Across z that shifts x by the offset.
     for (std::size_t i = 0; i < n; ++i) {
-        double x = s.x[i], y = s.y[i], z = s.z[i], vx = 0.0;
-        box.wrap(x, y, z, vx);
-        const int ix = std::clamp(static_cast<int>(x / wx), 0, ncx - 1);
-        const int iy = std::clamp(static_cast<int>(y / wy), 0, ncy - 1);
-        const int iz = std::clamp(static_cast<int>(z / wz), 0, ncz - 1);
-        m_cell_of[i] = cellIndex(ix, iy, iz);
+        m_cell_of[i] = grid.cellOf(s, i, box);
         ++m_cell_start[m_cell_of[i] + 1];
     }
     for (std::size_t c = 0; c < ncells; ++c)

@@ -9,25 +9,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "RunBinary.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-    int exit_code = -1;
-    std::string out;
-};
+using jamsweep::test::Outcome;
 
 Outcome sh(const std::string& args) {
-    const std::string cmd = std::string(JAMSWEEP_BINARY) + " " + args + " 2>&1";
-    Outcome o;
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (p && std::fgets(buf.data(), buf.size(), p))
-        o.out += buf.data();
-    const int status = p ? pclose(p) : -1;
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return o;
+    return jamsweep::test::runJamsweep(args);
 }
 
 fs::path freshDir(const std::string& name) {
@@ -65,10 +56,7 @@ const fs::path& smallCampaign() {
 }
 
 int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s)
-        n += c == '\n';
-    return n;
+    return jamsweep::test::lineCount(s);
 }
 
 } // namespace

@@ -6,34 +6,11 @@
 #include <string>
 #include <sys/wait.h>
 
-namespace {
+#include "RunBinary.hpp"
 
-struct Outcome {
-    int exit_code = -1;
-    std::string out; // stdout and stderr together
-};
-
-Outcome runJamsweep(const std::string& args) {
-    const std::string cmd = std::string(JAMSWEEP_BINARY) + " " + args + " 2>&1";
-    Outcome o;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return o;
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), buf.size(), p))
-        o.out += buf.data();
-    const int status = pclose(p);
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return o;
-}
-
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s)
-        n += c == '\n';
-    return n;
-}
-
-} // namespace
+using jamsweep::test::lineCount;
+using jamsweep::test::Outcome;
+using jamsweep::test::runJamsweep;
 
 TEST(SimulateCommand, JsonHasTheDocumentedKeysAndFullPrecision) {
     const Outcome o = runJamsweep("simulate --nu 0.62 --gamma 0.05 --n 256 --prod-strain 2 --json");

@@ -1,0 +1,35 @@
+#pragma once
+// Runs the built jamsweep binary as a user would, capturing its output and exit code.
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace jamsweep::test {
+
+struct Outcome {
+    int exit_code = -1;
+    std::string out; // stdout and stderr together
+};
+
+inline Outcome runJamsweep(const std::string& args) {
+    const std::string cmd = std::string(JAMSWEEP_BINARY) + " " + args + " 2>&1";
+    Outcome o;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return o;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), p))
+        o.out += buf.data();
+    const int status = pclose(p);
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return o;
+}
+
+inline int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s)
+        n += c == '\n';
+    return n;
+}
+
+} // namespace jamsweep::test
