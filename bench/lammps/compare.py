@@ -2,8 +2,13 @@
 """jamsweep against LAMMPS on the same model at a few (nu, Gamma) points.
 
 For each point it runs `jamsweep simulate --json` and `reference.py` (LAMMPS) side by side, one
-per core, and prints both codes' Sigma, Pi, T and Z with their errors and the difference in units
-of the combined error. It exits 1 if any |difference| exceeds --max-z combined errors, and 77
+per core, for each seed (default 1 and 2: a single run is one draw, and Sigma, Pi and T fluctuate
+together, so one run can sit 3 combined errors away), averages each code over the seeds, and
+prints both codes' Sigma, Pi, T and Z with their errors and the difference in units of the
+combined error. The time step is 0.025 by default, not the production 0.05: LAMMPS evaluates the
+dashpot with the half-step velocity, an error of first order in dt that shows in the collisional
+regime (at nu = 0.62, Gamma = 1e-2 its Sigma is 1.1% lower at dt = 0.05 than at 0.025, while
+jamsweep's second-order scheme moves by less than its error bar). It exits 1 if any |difference| exceeds --max-z combined errors, and 77
 (CTest's skip code) when `lmp` is not installed.
 
   bench/lammps/compare.py --jamsweep build/cli/jamsweep [--point 0.62:1e-2 ...] [--prod-strain 30]
@@ -27,6 +32,15 @@ def run_json(cmd):
     return json.loads(out.stdout)
 
 
+def average(runs):
+    """Mean over independent runs, with the error of the mean."""
+    out = {"particle_steps_per_s": sum(r["particle_steps_per_s"] for r in runs) / len(runs)}
+    for key, _ in KEYS:
+        out[key] = sum(r[key] for r in runs) / len(runs)
+        out[key + "_err"] = math.sqrt(sum(r[key + "_err"] ** 2 for r in runs)) / len(runs)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--jamsweep", required=True)
@@ -35,25 +49,30 @@ def main():
     ap.add_argument("--equil-strain", type=float, default=2.0)
     ap.add_argument("--prod-strain", type=float, default=30.0)
     ap.add_argument("--max-z", type=float, default=4.0)
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--dt", type=float, default=0.025)
+    ap.add_argument("--seeds", default="1,2", help="comma-separated seeds, averaged")
     args = ap.parse_args()
     if shutil.which(os.environ.get("LMP", "lmp")) is None:
         print("compare.py: lmp (Debian package lammps) is not installed: skipped")
         return 77
     points = args.point or ["0.62:1e-2", "0.66:1e-2"]
     common = ["--n", str(args.n), "--equil-strain", str(args.equil_strain),
-              "--prod-strain", str(args.prod_strain), "--seed", str(args.seed)]
+              "--prod-strain", str(args.prod_strain), "--dt", str(args.dt)]
+    seeds = [s.strip() for s in args.seeds.split(",") if s.strip()]
     worst = 0.0
+    print("seeds %s, N = %d, dt = %g, production strain %g each"
+          % (",".join(seeds), args.n, args.dt, args.prod_strain))
     print("| nu | Gamma | observable | jamsweep | LAMMPS | difference / combined error |")
     print("|---|---|---|---|---|---|")
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         for point in points:
             nu, gamma = point.split(":")
-            ours = pool.submit(run_json, [args.jamsweep, "simulate", "--nu", nu, "--gamma", gamma,
-                                          "--json"] + common)
-            theirs = pool.submit(run_json, [sys.executable, os.path.join(HERE, "reference.py"),
-                                            "--nu", nu, "--gamma", gamma] + common)
-            a, b = ours.result(), theirs.result()
+            ours = [pool.submit(run_json, [args.jamsweep, "simulate", "--nu", nu, "--gamma", gamma,
+                                           "--seed", seed, "--json"] + common) for seed in seeds]
+            theirs = [pool.submit(run_json, [sys.executable, os.path.join(HERE, "reference.py"),
+                                             "--nu", nu, "--gamma", gamma, "--seed", seed] + common)
+                      for seed in seeds]
+            a, b = average([f.result() for f in ours]), average([f.result() for f in theirs])
             for key, label in KEYS:
                 err = math.hypot(a[key + "_err"], b[key + "_err"])
                 z = (a[key] - b[key]) / err if err > 0 else float("inf")
