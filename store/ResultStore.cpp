@@ -309,7 +309,8 @@ std::vector<CampaignStatus> ResultStore::status() {
     auto st = m_db->prepare(
         "SELECT c.name, "
         "sum(t.status = 'pending'), sum(t.status = 'running'), sum(t.status = 'done'), "
-        "sum(t.status = 'failed'), total(CASE WHEN t.status != 'done' THEN t.cost END), "
+        "sum(t.status = 'failed'), "
+        "total(CASE WHEN t.status IN ('pending', 'running') THEN t.cost END), "
         "total(CASE WHEN t.status = 'done' THEN t.cost END), "
         "total(CASE WHEN t.status = 'done' THEN t.wall_s END) "
         "FROM campaigns c LEFT JOIN campaign_tasks ct ON ct.campaign_id = c.id "
@@ -428,27 +429,27 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     st.bind(k++, utcNow());
     st.run();
     auto up = m_db->prepare("UPDATE tasks SET status = 'done', error = NULL, finished_at = ?, "
-                            "wall_s = ? WHERE id = ?");
+                            "wall_s = coalesce(wall_s, 0) + ? WHERE id = ?");
     up.bind(1, utcNow()).bind(2, wall_s).bind(3, task).run();
     tx.commit();
 }
 
-void ResultStore::markFailed(std::int64_t task, const std::string& error) {
+void ResultStore::markFailed(std::int64_t task, const std::string& error, double wall_s) {
     sql::Transaction tx(*m_db);
-    auto up = m_db->prepare(
-        "UPDATE tasks SET status = 'failed', error = ?, finished_at = ? WHERE id = ?");
-    up.bind(1, error).bind(2, utcNow()).bind(3, task).run();
+    auto up = m_db->prepare("UPDATE tasks SET status = 'failed', error = ?, finished_at = ?, "
+                            "wall_s = coalesce(wall_s, 0) + ? WHERE id = ?");
+    up.bind(1, error).bind(2, utcNow()).bind(3, wall_s).bind(4, task).run();
     auto log = m_db->prepare("INSERT INTO task_errors(task_id, attempt, error, at) "
                              "SELECT id, attempts, ?, ? FROM tasks WHERE id = ?");
     log.bind(1, error).bind(2, utcNow()).bind(3, task).run();
     tx.commit();
 }
 
-void ResultStore::markInterrupted(std::int64_t task) {
+void ResultStore::markInterrupted(std::int64_t task, double wall_s) {
     sql::Transaction tx(*m_db);
-    auto up =
-        m_db->prepare("UPDATE tasks SET status = 'pending' WHERE id = ? AND status = 'running'");
-    up.bind(1, task).run();
+    auto up = m_db->prepare("UPDATE tasks SET status = 'pending', wall_s = coalesce(wall_s, 0) + ? "
+                            "WHERE id = ? AND status = 'running'");
+    up.bind(1, wall_s).bind(2, task).run();
     tx.commit();
 }
 

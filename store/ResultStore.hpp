@@ -47,7 +47,7 @@ struct StoredCampaign {
 struct CampaignStatus {
     std::string name;
     std::int64_t pending = 0, running = 0, done = 0, failed = 0;
-    double remaining_cost = 0.0; // particle-steps of the tasks not done
+    double remaining_cost = 0.0; // particle-steps of the pending and running tasks
     double done_cost = 0.0, done_wall_s = 0.0;
 };
 
@@ -77,8 +77,9 @@ public:
 
     void markRunning(std::int64_t task, const std::string& host, const std::string& code_version);
     void markDone(std::int64_t task, const SimulationResult& result, double wall_s);
-    void markFailed(std::int64_t task, const std::string& error);
-    void markInterrupted(std::int64_t task);
+    // wall_s: this process's time on the task, added to the task's total.
+    void markFailed(std::int64_t task, const std::string& error, double wall_s = 0.0);
+    void markInterrupted(std::int64_t task, double wall_s = 0.0);
 
     sql::Database& database() noexcept { return *m_db; }
     const std::filesystem::path& path() const noexcept { return m_path; }

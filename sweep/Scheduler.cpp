@@ -93,11 +93,11 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
                 ++report.done;
                 break;
             case TaskOutcome::Kind::Failed:
-                store.markFailed(task.id, o.error);
+                store.markFailed(task.id, o.error, o.wall_s);
                 ++report.failed;
                 break;
             case TaskOutcome::Kind::Interrupted:
-                store.markInterrupted(task.id);
+                store.markInterrupted(task.id, o.wall_s);
                 ++report.interrupted;
                 break;
             }

@@ -112,6 +112,12 @@ TEST(ResultStore, InterruptedTasksReturnToPending) {
     store.markRunning(t, "host", "v1");
     EXPECT_EQ(store.resetInterrupted(), 1);
     EXPECT_EQ(store.campaignTasks(c)[0].status, TaskStatus::Pending);
+    // time adds up over the processes that worked on it
+    store.markRunning(t, "host", "v1");
+    store.markInterrupted(t, 2.5);
+    store.markRunning(t, "host", "v1");
+    store.markDone(t, fakeResult(0.003, 0.0125), 1.5);
+    EXPECT_DOUBLE_EQ(*store.campaignTasks(c)[0].wall_s, 4.0);
 }
 
 TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
