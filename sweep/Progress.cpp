@@ -59,10 +59,13 @@ void Progress::finished(std::size_t i, const TaskOutcome& o) {
     switch (o.kind) {
     case TaskOutcome::Kind::Done:
         m_state[i] = 2, ++m_done, m_done_cost += (*m_tasks)[i].spec.cost;
-        std::fprintf(m_out, "done   %s: Sigma=%.5g±%.2g Pi=%.5g±%.2g (%s%s)\n", describe(i).c_str(),
-                     o.result[kSigma].mean, o.result[kSigma].error, o.result[kPi].mean,
-                     o.result[kPi].error, formatDuration(o.wall_s).c_str(),
-                     o.resumed ? ", resumed from a checkpoint" : "");
+        std::fprintf(m_out, "done   %s: Sigma=%.5g±%.2g Pi=%.5g±%.2g (%s%s%s)\n",
+                     describe(i).c_str(), o.result[kSigma].mean, o.result[kSigma].error,
+                     o.result[kPi].mean, o.result[kPi].error, formatDuration(o.wall_s).c_str(),
+                     o.resumed ? ", resumed from a checkpoint" : "",
+                     o.resumed_from_version.empty()
+                         ? ""
+                         : (" written by build " + o.resumed_from_version).c_str());
         break;
     case TaskOutcome::Kind::Failed:
         m_state[i] = 3, ++m_failed;

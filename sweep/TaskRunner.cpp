@@ -72,6 +72,12 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
                     series = std::move(contents.series);
                     out.resumed = true;
                     out.resumed_step = sim->step();
+                    // Continuing another build's checkpoint is allowed (the physics is the same),
+                    // but the result is then bitwise that of neither build alone: say so.
+                    const AttributeValue* version = contents.parameters.find("code_version");
+                    if (version && std::get_if<std::string>(version) &&
+                        *std::get_if<std::string>(version) != options.code_version)
+                        out.resumed_from_version = *std::get_if<std::string>(version);
                 }
             } catch (const Error&) {
                 sim.reset(); // unreadable: start again, the file is replaced atomically below

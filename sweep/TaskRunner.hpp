@@ -17,8 +17,9 @@ struct TaskOutcome {
     enum class Kind { Done, Failed, Interrupted } kind = Kind::Failed;
     SimulationResult result;
     std::string error;
-    double wall_s = 0.0;  // time spent in this process
-    bool resumed = false; // continued from a checkpoint
+    double wall_s = 0.0;              // time spent in this process
+    bool resumed = false;             // continued from a checkpoint
+    std::string resumed_from_version; // set when another build wrote that checkpoint
     std::uint64_t resumed_step = 0;
 };
 
