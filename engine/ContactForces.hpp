@@ -6,9 +6,11 @@
 //
 // The contact itself is one inline kernel, contactForce(); it runs over the list's pairs inside
 // the box (no image arithmetic) and over its pairs through a face (fixed image shifts).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "engine/LeesEdwardsBox.hpp"
 #include "engine/NeighbourList.hpp"
@@ -23,6 +25,12 @@ struct ContactSums {
     double dissipation = 0.0;    // sum of eta v_n^2, the dashpots' power [k a^2 sqrt(k/m)]
     double elastic_energy = 0.0; // [k a^2]
 };
+
+// Single-precision copy of positions and radii for the pair loop's first pass (see below).
+struct PackedPosition {
+    float x, y, z, r;
+};
+using PackedPositions = std::vector<PackedPosition>;
 
 namespace detail {
 
@@ -56,10 +64,16 @@ inline bool contactForce(const Law& law, double eta, double rsum, double dx, dou
 
 } // namespace detail
 
+// With `packed`, the pairs inside the box go through two passes: a single-precision filter over
+// 16-byte packed positions picks the pairs that may touch (with a 1e-3 a margin, far above the
+// float rounding of ~1e-5 a, so no contact is lost), and the exact double-precision kernel runs
+// on those. Large systems spend their time waiting for memory in the pair loop, and the packed
+// copy is a quarter of the bytes: at N = 27648 the loop is about 1.5 times faster; at N = 1728,
+// where everything fits the L1 cache, it is slower, so the engine uses it for large N only.
 template <class Law, bool Observe>
 void computeContactForces(const Law& law, ParticleState& s, const LeesEdwardsBox& box,
                           const NeighbourList& list, ContactSums* sums, const double* ux,
-                          const double* uy, const double* uz) {
+                          const double* uy, const double* uz, PackedPositions* packed = nullptr) {
     const std::size_t n = s.size();
     const double* __restrict x = s.x.data();
     const double* __restrict y = s.y.data();
@@ -79,7 +93,45 @@ void computeContactForces(const Law& law, ParticleState& s, const LeesEdwardsBox
     // Pairs inside the box.
     const std::uint32_t* __restrict start = list.start().data();
     const std::uint32_t* __restrict nb = list.neighbours().data();
-    for (std::size_t i = 0; i < n; ++i) {
+    if (packed) {
+        packed->resize(n);
+        PackedPosition* __restrict p4 = packed->data();
+        for (std::size_t i = 0; i < n; ++i)
+            p4[i] = {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i]),
+                     static_cast<float>(rad[i]) + 0.5e-3f};
+        constexpr std::uint32_t kBatch = 64;
+        std::uint32_t maybe[kBatch];
+        for (std::size_t i = 0; i < n; ++i) {
+            const PackedPosition pi = p4[i];
+            const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+            const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
+            double fxi = 0, fyi = 0, fzi = 0;
+            for (std::uint32_t k0 = start[i]; k0 < start[i + 1]; k0 += kBatch) {
+                const std::uint32_t k1 = std::min(k0 + kBatch, start[i + 1]);
+                std::uint32_t m = 0;
+                for (std::uint32_t k = k0; k < k1; ++k) {
+                    const std::uint32_t j = nb[k];
+                    const PackedPosition pj = p4[j];
+                    const float dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+                    const float rs = pi.r + pj.r;
+                    maybe[m] = j;
+                    m += dx * dx + dy * dy + dz * dz < rs * rs;
+                }
+                for (std::uint32_t c = 0; c < m; ++c) {
+                    const std::uint32_t j = maybe[c];
+                    double fxij = 0, fyij = 0, fzij = 0;
+                    if (!detail::contactForce<Law, Observe>(
+                            law, eta, ri + rad[j], xi - x[j], yi - y[j], zi - z[j], vxi - vx[j],
+                            vyi - vy[j], vzi - vz[j], fxij, fyij, fzij, acc))
+                        continue;
+                    fxi += fxij, fyi += fyij, fzi += fzij;
+                    fx[j] -= fxij, fy[j] -= fyij, fz[j] -= fzij;
+                }
+            }
+            fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
+        }
+    }
+    for (std::size_t i = 0; i < (packed ? 0 : n); ++i) {
         const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
         double fxi = 0, fyi = 0, fzi = 0;

@@ -196,6 +196,9 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
     double* uy = m_uy.data();
     double* uz = m_uz.data();
     ContactSums sums;
+    // The filtered pair loop pays off once the particle data outgrow the L1 cache (see
+    // ContactForces.hpp); the choice is made per run, from N alone.
+    PackedPositions* packed = n >= kFilteredPairLoopFrom ? &m_packed : nullptr;
 
     for (std::uint64_t k = 0; k < steps; ++k) {
         m_box.advance(dt);
@@ -250,9 +253,9 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
         ++m_step;
         const bool sample = m_step % m_sample_interval == 0;
         if (sample)
-            computeContactForces<Law, true>(law, s, m_box, m_list, &sums, ux, uy, uz);
+            computeContactForces<Law, true>(law, s, m_box, m_list, &sums, ux, uy, uz, packed);
         else
-            computeContactForces<Law, false>(law, s, m_box, m_list, nullptr, ux, uy, uz);
+            computeContactForces<Law, false>(law, s, m_box, m_list, nullptr, ux, uy, uz, packed);
         for (std::size_t i = 0; i < n; ++i)
             vx[i] += half_dt * fx[i], vy[i] += half_dt * fy[i], vz[i] += half_dt * fz[i];
         if (sample) {

@@ -21,6 +21,10 @@ namespace jamsweep {
 
 enum class Phase { Equilibration, Production };
 
+// From this many particles on, the pair loop runs its single-precision filter first
+// (bench/engine_bench: slower at N = 1728, faster at 6912 and above).
+inline constexpr std::size_t kFilteredPairLoopFrom = 4096;
+
 // Called on every sample, in both phases (statistics use production samples only).
 using SampleSink = std::function<void(const Sample&, Phase)>;
 
@@ -87,6 +91,7 @@ private:
     double m_since_build = 0.0;
     // predicted full-step velocities for the dashpot
     std::vector<double> m_ux, m_uy, m_uz;
+    PackedPositions m_packed; // work space of the filtered pair loop
     std::array<BlockingAccumulator, kObservableCount> m_stats;
     RelaxationReport m_preparation;
     double m_preparation_s = 0.0, m_stepping_s = 0.0;
