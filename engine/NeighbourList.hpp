@@ -45,12 +45,8 @@ public:
 
     // The list stays complete while no pair can have closed by more than the skin. A pair's
     // separation changes by at most |D_i| + |D_j| + |gamma| * listRange * t, where D is the
-    // displacement relative to the streaming flow and t the time since the build.
-    bool isValid(double max_peculiar_displacement, double shear_rate,
-                 double elapsed) const noexcept {
-        return max_peculiar_displacement < displacementLimit(shear_rate, elapsed);
-    }
-    // The largest |D| for which the list is still valid (negative: rebuild now).
+    // displacement relative to the streaming flow and t the time since the build. This is the
+    // largest |D| for which the list is still valid (negative: rebuild now).
     double displacementLimit(double shear_rate, double elapsed) const noexcept {
         const double affine = (shear_rate < 0 ? -shear_rate : shear_rate) * m_range * elapsed;
         return 0.5 * (m_skin - affine);
