@@ -11,6 +11,7 @@
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
 #include "sweep/CampaignRun.hpp"
+#include "sweep/TaskOrder.hpp"
 #ifdef JAMSWEEP_HAVE_MPI
 #include "sweep/MpiFarm.hpp"
 #include "sweep/MpiSession.hpp"
@@ -24,6 +25,7 @@ struct RunOptions {
     std::string target; // campaign file, or database for resume
     std::string db;
     int threads = 0;
+    std::string order = "longest-first";
     int max_attempts = 0;
     double checkpoint_interval_s = 0;
     double log_interval_s = kDefaultLogIntervalS;
@@ -73,6 +75,7 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
         if (prepared.open.empty()) continue;
         SweepOptions so;
         so.threads = opt.threads;
+        so.order = parseTaskOrder(opt.order);
         so.checkpoint_interval_s = campaign.checkpoint_interval_s;
         so.host = hostName();
         so.code_version = JAMSWEEP_VERSION;
@@ -200,6 +203,12 @@ void addRunCommands(CLI::App& app, int& exit_code) {
                         "Results database (default: <campaign name>.sqlite beside the file)");
         cmd->add_option("--threads", opt->threads, "Worker threads (default: all cores)")
             ->check(CLI::PositiveNumber);
+        cmd->add_option("--order", opt->order,
+                        "Which open tasks start first: longest-first (the sweep ends soonest) or "
+                        "shortest-first (every cheap state point done early, for campaigns that "
+                        "span sessions)")
+            ->check(CLI::IsMember({"longest-first", "shortest-first"}))
+            ->capture_default_str();
         cmd->add_option("--max-attempts", opt->max_attempts,
                         "Attempts per task (overrides run.max_attempts)")
             ->check(CLI::PositiveNumber);

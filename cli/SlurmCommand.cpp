@@ -17,6 +17,7 @@ namespace {
 struct SlurmOptions {
     std::string file, time = "24:00:00", partition, account, output;
     int nodes = 1, threads = 0;
+    std::string order; // passed on to run when set
 };
 
 // Quoted for bash: single quotes, with any single quote spelled '\''.
@@ -57,6 +58,7 @@ std::string sbatchScript(const SlurmOptions& o, const Campaign& c,
          "--kill-on-bad-exit=1 \\\n";
     s += "     " + quoted(binary.string()) + " run " + quoted(campaign.string()) + " --mpi";
     if (o.threads > 0) s += " --threads " + std::to_string(o.threads);
+    if (!o.order.empty()) s += " --order " + o.order;
     s += "\n";
     return s;
 }
@@ -75,6 +77,9 @@ void addSlurmCommand(CLI::App& app) {
     cmd->add_option("--account", o->account, "Slurm account");
     cmd->add_option("--threads", o->threads, "Task slots per worker (default: its node's CPUs)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--order", o->order,
+                    "Passed to run: longest-first (its default) or shortest-first")
+        ->check(CLI::IsMember({"longest-first", "shortest-first"}));
     cmd->add_option("--output", o->output,
                     "Script to write (default: <campaign name>.sbatch beside the file)");
     cmd->callback([o]() {

@@ -5,6 +5,7 @@ add_library(jamsweep_sweep
     Progress.cpp
     Scheduler.cpp
     TaskIdentity.cpp
+    TaskOrder.cpp
     TaskRunner.cpp)
 target_include_directories(jamsweep_sweep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jamsweep_sweep PUBLIC jamsweep_store jamsweep_engine tomlplusplus::tomlplusplus TBB::tbb Threads::Threads)

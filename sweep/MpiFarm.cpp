@@ -155,15 +155,16 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
     State& s = *m_state;
     SweepReport report;
     std::erase_if(tasks, [&](const TaskRow& t) { return s.given_up.count(t.id) > 0; });
-    std::stable_sort(tasks.begin(), tasks.end(),
-                     [](const TaskRow& a, const TaskRow& b) { return a.spec.cost > b.spec.cost; });
+    const std::filesystem::path runs = std::filesystem::absolute(store.runsDirectory());
+    orderTasks(tasks, opt.order, [&runs](const TaskRow& t) {
+        return std::filesystem::exists(runs / t.spec.run_file);
+    });
     std::map<std::int64_t, std::size_t> index_of;
     for (std::size_t i = 0; i < tasks.size(); ++i)
         index_of[tasks[i].id] = i;
     std::vector<std::atomic<double>> strain_done(tasks.size());
     for (auto& v : strain_done)
         v.store(0.0);
-    const std::filesystem::path runs = std::filesystem::absolute(store.runsDirectory());
     const auto t0 = Clock::now();
     std::size_t next = 0;
     bool stopping = false;

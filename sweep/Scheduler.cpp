@@ -50,10 +50,11 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
                             ? options.threads
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     report.threads = threads;
-    std::stable_sort(tasks.begin(), tasks.end(),
-                     [](const TaskRow& a, const TaskRow& b) { return a.spec.cost > b.spec.cost; });
-    const auto t0 = std::chrono::steady_clock::now();
     const std::filesystem::path runs = store.runsDirectory();
+    orderTasks(tasks, options.order, [&runs](const TaskRow& t) {
+        return std::filesystem::exists(runs / t.spec.run_file);
+    });
+    const auto t0 = std::chrono::steady_clock::now();
 
     // Workers watch this flag: set when the user asks to stop, or when recording fails.
     std::atomic<bool> stop{false};

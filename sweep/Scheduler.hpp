@@ -1,7 +1,8 @@
 #pragma once
-// Runs a campaign's open tasks concurrently with oneTBB, longest expected first, so that the sweep
-// does not end on one lone long task. Workers only compute and write their own run files; the
-// calling thread is the single writer of the database and drives the progress display.
+// Runs a campaign's open tasks concurrently with oneTBB, in the order SweepOptions::order names
+// (longest expected first by default, so that the sweep does not end on one lone long task).
+// Workers only compute and write their own run files; the calling thread is the single writer of
+// the database and drives the progress display.
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -9,11 +10,13 @@
 
 #include "store/ResultStore.hpp"
 #include "sweep/Progress.hpp"
+#include "sweep/TaskOrder.hpp"
 
 namespace jamsweep {
 
 struct SweepOptions {
     int threads = 0; // 0: all hardware threads
+    TaskOrder order = TaskOrder::LongestFirst;
     double checkpoint_interval_s = 60.0;
     std::string host = "unknown", code_version = "unknown";
     const std::atomic<bool>* stop = nullptr; // set from the CLI's signal handler

@@ -9,6 +9,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 #include "RunBinary.hpp"
 
@@ -270,4 +271,42 @@ TEST(RunCommand, ALogGetsProgressLinesAtTheLogInterval) {
     EXPECT_EQ(o.out.find('\r'), std::string::npos) << "no live-line control characters in a log";
     const Outcome bad = sh("run " + (d / "slow.toml").string() + " --log-interval 0");
     EXPECT_EQ(bad.exit_code, 2) << bad.out;
+}
+
+namespace {
+
+// The Gamma of each "start" line, in the order the tasks started.
+std::vector<double> startedGammas(const std::string& out) {
+    std::vector<double> gammas;
+    const std::regex start("start  linear nu=[0-9.e+-]+ Gamma=([0-9.e+-]+) seed=");
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), start);
+         it != std::sregex_iterator(); ++it)
+        gammas.push_back(std::stod((*it)[1]));
+    return gammas;
+}
+
+} // namespace
+
+TEST(RunCommand, OrderStartsTheLongestOrTheShortestTasksFirst) {
+    // Cost is N x steps, and steps = strain / (Gamma dt): the smaller Gamma, the longer the task.
+    // The file lists them neither way, so both orders are seen to sort.
+    const std::string toml = "[campaign]\nname = \"order\"\n[model]\nn = 256\n[run]\n"
+                             "equilibrate_strain = 0.2\nproduction_strain = 0.4\n[grid]\n"
+                             "nu = [0.62]\ngamma = [2e-2, 5e-2, 1e-2]\n";
+    auto runWith = [&](const std::string& name, const std::string& flags) {
+        const fs::path d = freshDir(name);
+        std::ofstream(d / "c.toml") << toml;
+        return std::make_pair(d, sh("run " + (d / "c.toml").string() + " --threads 1" + flags));
+    };
+    const auto [d1, shortest] = runWith("order-shortest", " --order shortest-first");
+    ASSERT_EQ(shortest.exit_code, 0) << shortest.out;
+    EXPECT_EQ(startedGammas(shortest.out), (std::vector<double>{5e-2, 2e-2, 1e-2})) << shortest.out;
+    const auto [d2, longest] = runWith("order-longest", "");
+    ASSERT_EQ(longest.exit_code, 0) << longest.out;
+    EXPECT_EQ(startedGammas(longest.out), (std::vector<double>{1e-2, 2e-2, 5e-2})) << longest.out;
+    // A misspelt order is refused before the database is created.
+    const auto [d3, bad] = runWith("order-bad", " --order random");
+    EXPECT_EQ(bad.exit_code, 2) << bad.out;
+    EXPECT_NE(bad.out.find("--order"), std::string::npos) << bad.out;
+    EXPECT_FALSE(fs::exists(d3 / "order.sqlite"));
 }

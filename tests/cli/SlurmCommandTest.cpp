@@ -71,6 +71,20 @@ TEST(SlurmCommand, DefaultsOmitPartitionAndAccount) {
     EXPECT_NE(s.find("#SBATCH --time=24:00:00\n"), std::string::npos) << s;
     EXPECT_EQ(s.find("--partition"), std::string::npos) << s;
     EXPECT_EQ(s.find("--account"), std::string::npos) << s;
+    EXPECT_EQ(s.find("--order"), std::string::npos) << s;
+}
+
+TEST(SlurmCommand, PassesTheTaskOrderOnToRun) {
+    const fs::path d = freshDir("order");
+    auto o = runJamsweep("slurm " + (d / "c.toml").string() + " --order shortest-first");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    const std::string s = slurp(d / "slurmy.sbatch");
+    EXPECT_NE(s.find("--mpi --order shortest-first\n"), std::string::npos) << s;
+    o = runJamsweep("slurm " + (d / "c.toml").string() + " --order random --output " +
+                    (d / "bad.sh").string());
+    EXPECT_EQ(o.exit_code, 2) << o.out;
+    EXPECT_NE(o.out.find("--order"), std::string::npos) << o.out;
+    EXPECT_FALSE(fs::exists(d / "bad.sh"));
 }
 
 TEST(SlurmCommand, RefusesABadTimeOrCampaignAndWritesNothing) {
