@@ -10,6 +10,7 @@ add_library(jamsweep_analysis
     MonotoneInterpolant.cpp
     Report.cpp
     StatePoint.cpp
+    TopUpPlan.cpp
     WeightedFit.cpp)
 target_include_directories(jamsweep_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jamsweep_analysis PUBLIC jamsweep_store Eigen3::Eigen)

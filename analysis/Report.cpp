@@ -1,4 +1,5 @@
 #include "analysis/Report.hpp"
+#include "store/UtcTime.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -42,15 +43,6 @@ std::string decade(double v) {
     const double l = std::log10(v);
     if (std::abs(l - std::round(l)) < 1e-9) return "10^{" + fmt("%.0f", std::round(l)) + "}";
     return g(v);
-}
-
-std::string utcNow() {
-    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
-    return buf;
 }
 
 // The paper's dimensionless symbols for each law (gnuplot enhanced text).
@@ -615,7 +607,7 @@ ReportSummary writeReport(const ReportOptions& options) {
     std::ostringstream md;
     md << "# jamsweep report\n\n"
        << (options.databases.size() == 1 ? "Database " : "Databases ") << names << ", written "
-       << utcNow() << " by jamsweep " << options.code_version
+       << utcNow("%Y-%m-%d %H:%M UTC") << " by jamsweep " << options.code_version
        << ". The paper: Hatano, Otsuki & Sasa, J. Phys. Soc. Jpn. 76, 023001 (2007). Errors are "
           "one standard error; `ours − paper` is the difference in units of our error. "
           "docs/analysis.md gives the methods.\n\n";

@@ -12,6 +12,7 @@
 #include "cli/SimulateCommand.hpp"
 #include "cli/SlurmCommand.hpp"
 #include "cli/StatusCommand.hpp"
+#include "cli/TopUpCommand.hpp"
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
     jamsweep::cli::addInvertCommand(app);
     jamsweep::cli::addReportCommand(app);
     jamsweep::cli::addSlurmCommand(app);
+    jamsweep::cli::addTopUpCommand(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -37,6 +37,19 @@ std::vector<std::string> campaignNames(ResultStore& store) {
 
 std::vector<ResultRecord> query(ResultStore& store, const std::string& campaign);
 
+// The databases, each once (compared by canonical path).
+std::vector<std::filesystem::path> distinct(const std::vector<std::filesystem::path>& databases) {
+    std::vector<std::filesystem::path> out, seen;
+    for (const std::filesystem::path& db : databases) {
+        std::error_code ec;
+        const std::filesystem::path canonical = std::filesystem::weakly_canonical(db, ec);
+        if (std::find(seen.begin(), seen.end(), ec ? db : canonical) != seen.end()) continue;
+        seen.push_back(ec ? db : canonical);
+        out.push_back(db);
+    }
+    return out;
+}
+
 } // namespace
 
 std::vector<ResultRecord> readResults(ResultStore& store, const std::string& campaign) {
@@ -54,12 +67,7 @@ std::vector<ResultRecord> readResults(const std::vector<std::filesystem::path>& 
     std::vector<ResultRecord> out;
     std::vector<std::string> all_names;
     bool found = campaign.empty();
-    std::vector<std::filesystem::path> seen; // a database named twice is read once
-    for (const std::filesystem::path& db : databases) {
-        std::error_code ec;
-        const std::filesystem::path canonical = std::filesystem::weakly_canonical(db, ec);
-        if (std::find(seen.begin(), seen.end(), ec ? db : canonical) != seen.end()) continue;
-        seen.push_back(ec ? db : canonical);
+    for (const std::filesystem::path& db : distinct(databases)) { // one named twice is read once
         ResultStore store = ResultStore::openForReading(db);
         const auto names = campaignNames(store);
         all_names.insert(all_names.end(), names.begin(), names.end());
@@ -75,13 +83,38 @@ std::vector<ResultRecord> readResults(const std::vector<std::filesystem::path>& 
     return out;
 }
 
+std::vector<OpenTask> readOpenTasks(const std::vector<std::filesystem::path>& databases) {
+    std::vector<OpenTask> out;
+    for (const std::filesystem::path& db : distinct(databases)) {
+        ResultStore store = ResultStore::openForReading(db);
+        auto st = store.database().prepare(
+            "SELECT law, n, eta, dt, ensemble, nu, gamma, seed, status FROM tasks WHERE status != "
+            "'done' ORDER BY id");
+        while (st.step()) {
+            OpenTask t;
+            t.law = st.getText(0);
+            t.n = st.getInt(1);
+            t.eta = st.getDouble(2);
+            t.dt = st.getDouble(3);
+            t.constant_pressure = st.getText(4) == "constant-pressure";
+            t.nu = st.getDouble(5);
+            t.gamma = st.getDouble(6);
+            t.seed = st.getInt(7);
+            t.status = parseStatus(st.getText(8));
+            out.push_back(std::move(t));
+        }
+    }
+    return out;
+}
+
 namespace {
 
 std::vector<ResultRecord> query(ResultStore& store, const std::string& campaign) {
     auto st = store.database().prepare(
         "SELECT campaign, law, n, eta, dt, nu, gamma, seed, sigma, sigma_err, pi, pi_err, "
         "temperature, temperature_err, coordination, coordination_err, dissipation, "
-        "dissipation_err, strain, errors_converged, ensemble, pi_target, nu_err, task_hash FROM "
+        "dissipation_err, strain, errors_converged, ensemble, pi_target, nu_err, task_hash, "
+        "equilibrate_strain, production_strain FROM "
         "results" +
         std::string(campaign.empty() ? "" : " WHERE campaign = ?1") +
         " ORDER BY campaign, law, n, eta, dt, ensemble, pi_target, nu, gamma, seed");
@@ -107,6 +140,8 @@ std::vector<ResultRecord> query(ResultStore& store, const std::string& campaign)
         r.constant_pressure = st.getText(20) == "constant-pressure";
         if (!st.isNull(21)) r.pi_target = st.getDouble(21);
         r.task_hash = st.getText(23);
+        r.equilibrate_strain = st.getDouble(24);
+        r.production_strain = st.getDouble(25);
         r.nu_err = st.isNull(22) ? std::numeric_limits<double>::quiet_NaN() : st.getDouble(22);
         out.push_back(std::move(r));
     }

@@ -23,6 +23,8 @@ struct ResultRecord {
     std::int64_t seed = 0;
     ValueError sigma, pi, temperature, coordination, dissipation;
     double strain = 0.0; // production strain averaged over
+    // The task's protocol: strain sheared before averaging, and the production strain asked for.
+    double equilibrate_strain = 0.0, production_strain = 0.0;
     bool errors_converged = false;
     // Constant pressure: nu is the measured mean and nu_err its error; pi_target the barostat's.
     bool constant_pressure = false;
@@ -38,5 +40,21 @@ std::vector<ResultRecord> readResults(ResultStore& store, const std::string& cam
 // them (an unknown name is an error naming those they hold). Refuses an empty list.
 std::vector<ResultRecord> readResults(const std::vector<std::filesystem::path>& databases,
                                       const std::string& campaign = {});
+
+// A task that has no result yet (pending, running or failed), as a planner of new runs needs it:
+// its seed is taken, and a pending or running one will bring its run.
+struct OpenTask {
+    std::string law;
+    std::int64_t n = 0;
+    double eta = 0.0, dt = 0.0;
+    bool constant_pressure = false;
+    double nu = 0.0, gamma = 0.0; // nu: the task's (constant volume) volume fraction
+    std::int64_t seed = 0;
+    TaskStatus status = TaskStatus::Pending;
+};
+
+// Every task without a result in the databases (each opened read-only; one named twice is read
+// once), of every campaign.
+std::vector<OpenTask> readOpenTasks(const std::vector<std::filesystem::path>& databases);
 
 } // namespace jamsweep

@@ -1,4 +1,5 @@
 #include "store/ResultStore.hpp"
+#include "store/UtcTime.hpp"
 
 #include <cmath>
 #include <ctime>
@@ -9,15 +10,6 @@
 namespace jamsweep {
 
 namespace {
-
-std::string utcNow() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
-}
 
 // The results table: for each observable its mean, standard error and effective samples.
 std::string resultColumnsDdl() {

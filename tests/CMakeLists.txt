@@ -71,6 +71,7 @@ add_executable(analysis_tests
     analysis/InversionTest.cpp
     analysis/MonotoneInterpolantTest.cpp
     analysis/StatePointTest.cpp
+    analysis/TopUpPlanTest.cpp
     analysis/WeightedFitTest.cpp)
 target_link_libraries(analysis_tests PRIVATE jamsweep_analysis GTest::gtest_main)
 gtest_discover_tests(analysis_tests DISCOVERY_TIMEOUT 60)

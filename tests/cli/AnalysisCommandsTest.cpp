@@ -2,6 +2,7 @@
 // whose answers are known, and on bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -354,4 +355,53 @@ TEST(AnalysisCommands, ADatabaseNamedTwiceCountsOnce) {
     const Outcome twice = runJamsweep("fit --json " + db + " --db " + db);
     ASSERT_EQ(once.exit_code, 0) << once.out;
     EXPECT_EQ(twice.out, once.out);
+}
+
+TEST(TopUpCommand, WritesACampaignOfNewSeedsThatRunsAndCombines) {
+    // The tiny campaign's runs are short: at a 0.1% target every point is above it. One new run
+    // per point (seed 2, tiny ran seed 1), then a second plan over both databases takes seed 3.
+    const fs::path d = freshDir("topup");
+    const std::string tiny = tinyDatabase().string();
+    const Outcome plan = runJamsweep("topup " + tiny + " --target 0.001 --max-new 1 --out " +
+                                     (d / "more.toml").string());
+    ASSERT_EQ(plan.exit_code, 0) << plan.out;
+    EXPECT_NE(plan.out.find("9 of 9 state points above 0.1%"), std::string::npos) << plan.out;
+    EXPECT_NE(plan.out.find("wrote " + (d / "more.toml").string() + ": 9 new runs"),
+              std::string::npos)
+        << plan.out;
+    const std::string text = jamsweep::test::slurp(d / "more.toml");
+    EXPECT_EQ(std::count(text.begin(), text.end(), '{'), 9) << text;
+    EXPECT_EQ(text.find("seeds = [1"), std::string::npos) << text;
+    EXPECT_NE(text.find("{ nu = 0.64, gamma = 0.1, seeds = [2] }"), std::string::npos) << text;
+    EXPECT_NE(text.find("equilibrate_strain = 0.3\nproduction_strain = 0.8\n"), std::string::npos)
+        << text;
+    const Outcome ran = runJamsweep("run " + (d / "more.toml").string() + " --threads 2");
+    ASSERT_EQ(ran.exit_code, 0) << ran.out;
+    EXPECT_NE(ran.out.find("9 tasks, 0 done"), std::string::npos) << ran.out;
+
+    const Outcome again =
+        runJamsweep("topup " + tiny + " " + (d / "more.sqlite").string() +
+                    " --target 0.001 --max-new 1 --out " + (d / "again.toml").string());
+    ASSERT_EQ(again.exit_code, 0) << again.out;
+    EXPECT_NE(again.out.find(", 2 runs -> 3 in all (+1)"), std::string::npos) << again.out;
+    const std::string text2 = jamsweep::test::slurp(d / "again.toml");
+    EXPECT_NE(text2.find("{ nu = 0.64, gamma = 0.1, seeds = [3] }"), std::string::npos) << text2;
+
+    // Never over an existing file, and a bad target writes nothing.
+    const Outcome over =
+        runJamsweep("topup " + tiny + " --target 0.001 --out " + (d / "more.toml").string());
+    EXPECT_EQ(over.exit_code, 2) << over.out;
+    EXPECT_NE(over.out.find("exists"), std::string::npos) << over.out;
+    EXPECT_EQ(jamsweep::test::slurp(d / "more.toml"), text);
+    const Outcome bad =
+        runJamsweep("topup " + tiny + " --target 3 --out " + (d / "bad.toml").string());
+    EXPECT_EQ(bad.exit_code, 2) << bad.out;
+    EXPECT_EQ(jamsweep::test::lineCount(bad.out), 1) << bad.out;
+    EXPECT_FALSE(fs::exists(d / "bad.toml"));
+    // A generous target: nothing to do, and no file.
+    const Outcome none =
+        runJamsweep("topup " + tiny + " --target 0.9 --out " + (d / "none.toml").string());
+    EXPECT_EQ(none.exit_code, 0) << none.out;
+    EXPECT_NE(none.out.find("nothing to top up"), std::string::npos) << none.out;
+    EXPECT_FALSE(fs::exists(d / "none.toml"));
 }

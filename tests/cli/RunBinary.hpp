@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -35,6 +37,11 @@ inline std::filesystem::path freshDir(const std::string& prefix, const std::stri
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 inline int lineCount(const std::string& s) {

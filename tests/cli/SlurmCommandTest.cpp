@@ -13,6 +13,8 @@
 namespace fs = std::filesystem;
 using jamsweep::test::runJamsweep;
 
+using jamsweep::test::slurp;
+
 namespace {
 
 const char* kCampaign = R"toml(
@@ -30,11 +32,6 @@ fs::path freshDir(const std::string& name) {
     const fs::path d = jamsweep::test::freshDir("slurm", name);
     std::ofstream(d / "c.toml") << kCampaign;
     return d;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 } // namespace

@@ -1,0 +1,131 @@
+#include "analysis/TopUpPlan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "engine/Error.hpp"
+
+namespace jamsweep::analysis {
+
+std::size_t TopUpPlan::newRuns() const {
+    std::size_t n = 0;
+    for (const TopUpPoint& p : points)
+        n += p.new_seeds.size();
+    return n;
+}
+
+std::size_t TopUpPlan::pointsWithNewRuns() const {
+    std::size_t n = 0;
+    for (const TopUpPoint& p : points)
+        n += p.new_seeds.empty() ? 0 : 1;
+    return n;
+}
+
+namespace {
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+std::string strains(double equilibrate, double production) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%g + %g", equilibrate, production);
+    return buf;
+}
+
+template <class Row>
+bool sameModel(const Row& r, const ModelKey& m) {
+    return r.law == m.law && r.n == m.n && r.eta == m.eta && r.dt == m.dt;
+}
+
+// Runs in all so that max(sigma_rel, pi_rel) * safety falls to the target; a point with no error
+// gets one run more (at least two), so that a scatter can be seen.
+int runsNeeded(const StatePoint& p, double rel, const TopUpOptions& o) {
+    if (!std::isfinite(rel)) return std::max(2, p.runs + 1);
+    const double ratio = rel * o.safety / o.target;
+    return std::max(p.runs + 1, static_cast<int>(std::ceil(p.runs * ratio * ratio - 1e-9)));
+}
+
+} // namespace
+
+TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<OpenTask>& open,
+                    const TopUpOptions& o) {
+    if (!(o.target > 0.0 && o.target < 1.0))
+        throwInvalid("target: a relative error in (0, 1) is needed, got " + number(o.target));
+    if (!(o.safety >= 1.0 && std::isfinite(o.safety)))
+        throwInvalid("safety: a factor >= 1 is needed, got " + number(o.safety));
+    if (o.max_new_runs < 1)
+        throwInvalid("max-new: at least 1 new run per point, got " +
+                     std::to_string(o.max_new_runs));
+
+    std::vector<ModelTable> tables;
+    for (ModelTable& t : buildModelTables(records))
+        if (!t.points.empty() && (o.law.empty() || t.model.law == o.law))
+            tables.push_back(std::move(t));
+    if (tables.empty())
+        throwInvalid(o.law.empty() ? std::string("no constant-volume results to top up")
+                                   : "no constant-volume results of law '" + o.law + "'");
+    if (tables.size() > 1) {
+        std::string names;
+        for (const ModelTable& t : tables)
+            names += (names.empty() ? "" : "; ") + describe(t.model);
+        throwInvalid("the results hold " + std::to_string(tables.size()) + " models (" + names +
+                     "): choose one with --law, or one campaign with --campaign");
+    }
+    const ModelTable& table = tables.front();
+
+    TopUpPlan plan;
+    plan.model = table.model;
+    plan.points_checked = table.points.size();
+    std::set<std::pair<double, double>> protocols;
+    for (const StatePoint& p : table.points) {
+        const double sigma_rel = std::abs(p.sigma.error / p.sigma.value);
+        const double pi_rel = std::abs(p.pi.error / p.pi.value);
+        if (sigma_rel <= o.target && pi_rel <= o.target) continue;
+        TopUpPoint t;
+        t.nu = p.nu, t.gamma = p.gamma, t.sigma_rel = sigma_rel, t.pi_rel = pi_rel;
+        t.runs = p.runs;
+        const double rel =
+            std::isfinite(sigma_rel) && std::isfinite(pi_rel) ? std::max(sigma_rel, pi_rel) : NAN;
+        t.runs_needed = runsNeeded(p, rel, o);
+        std::set<std::uint64_t> used;
+        for (const ResultRecord& r : records)
+            if (!r.constant_pressure && sameModel(r, table.model) && sameGridValue(r.nu, p.nu) &&
+                sameGridValue(r.gamma, p.gamma)) {
+                used.insert(static_cast<std::uint64_t>(r.seed));
+                protocols.emplace(r.equilibrate_strain, r.production_strain);
+            }
+        for (const OpenTask& q : open)
+            if (!q.constant_pressure && sameModel(q, table.model) && sameGridValue(q.nu, p.nu) &&
+                sameGridValue(q.gamma, p.gamma)) {
+                used.insert(static_cast<std::uint64_t>(q.seed));
+                t.queued += q.status == TaskStatus::Failed ? 0 : 1;
+            }
+        const int add = std::clamp(t.runs_needed - t.runs - t.queued, 0, o.max_new_runs);
+        for (std::uint64_t seed = 1; static_cast<int>(t.new_seeds.size()) < add; ++seed)
+            if (!used.count(seed)) t.new_seeds.push_back(seed);
+        plan.points.push_back(std::move(t));
+    }
+    if (protocols.size() > 1) {
+        std::string list;
+        for (const auto& [e, q] : protocols)
+            list += (list.empty() ? "" : ", ") + strains(e, q);
+        throwInvalid("the state points to top up were run with different strains (equilibrate + "
+                     "production: " +
+                     list + "): choose one campaign with --campaign");
+    }
+    if (!protocols.empty()) {
+        plan.equilibrate_strain = protocols.begin()->first;
+        plan.production_strain = protocols.begin()->second;
+    }
+    for (const TopUpPoint& p : plan.points)
+        plan.cost += static_cast<double>(p.new_seeds.size()) * static_cast<double>(plan.model.n) *
+                     (plan.equilibrate_strain + plan.production_strain) / (p.gamma * plan.model.dt);
+    return plan;
+}
+
+} // namespace jamsweep::analysis

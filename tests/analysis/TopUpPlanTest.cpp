@@ -1,0 +1,141 @@
+// Planning more runs for the state points above a target relative error: how many, with which
+// seeds, and what is refused.
+#include "analysis/TopUpPlan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "engine/Error.hpp"
+
+using namespace jamsweep;
+using namespace jamsweep::analysis;
+
+namespace {
+
+// A finished run with relative errors rel of Sigma and of Pi.
+ResultRecord run(double nu, double gamma, double rel, std::int64_t seed,
+                 const std::string& law = "linear", double production = 10.0) {
+    ResultRecord r;
+    r.campaign = "c";
+    r.law = law;
+    r.task_hash = law + std::to_string(nu) + "/" + std::to_string(gamma) + "/" +
+                  std::to_string(seed) + "/" + std::to_string(production);
+    r.n = 1728;
+    r.eta = 1.0;
+    r.dt = 0.05;
+    r.nu = nu;
+    r.gamma = gamma;
+    r.seed = seed;
+    r.sigma = {1e-3, rel * 1e-3};
+    r.pi = {2e-3, rel * 2e-3};
+    r.strain = production;
+    r.equilibrate_strain = 2.0;
+    r.production_strain = production;
+    return r;
+}
+
+OpenTask queued(double nu, double gamma, std::int64_t seed, TaskStatus status) {
+    OpenTask t;
+    t.law = "linear", t.n = 1728, t.eta = 1.0, t.dt = 0.05;
+    t.nu = nu, t.gamma = gamma, t.seed = seed, t.status = status;
+    return t;
+}
+
+} // namespace
+
+TEST(TopUpPlan, CountsRunsFromTheInverseSquareLawAndTakesTheSmallestFreeSeeds) {
+    // nu 0.63: one run at 6%: 3% needs (6/3)^2 = 4 runs, so seeds 2, 3, 4. nu 0.62 is at 2%:
+    // within the target, not planned.
+    const TopUpPlan plan = planTopUp({run(0.63, 1e-4, 0.06, 1), run(0.62, 1e-4, 0.02, 1)}, {}, {});
+    EXPECT_EQ(plan.points_checked, 2u);
+    ASSERT_EQ(plan.points.size(), 1u);
+    const TopUpPoint& p = plan.points[0];
+    EXPECT_DOUBLE_EQ(p.nu, 0.63);
+    EXPECT_EQ(p.runs, 1);
+    EXPECT_EQ(p.runs_needed, 4);
+    EXPECT_EQ(p.new_seeds, (std::vector<std::uint64_t>{2, 3, 4}));
+    EXPECT_FALSE(p.capped());
+    EXPECT_DOUBLE_EQ(plan.equilibrate_strain, 2.0);
+    EXPECT_DOUBLE_EQ(plan.production_strain, 10.0);
+    // Three runs of N (2 + 10) / (Gamma dt) particle-steps.
+    EXPECT_DOUBLE_EQ(plan.cost, 3 * 1728 * 12.0 / (1e-4 * 0.05));
+    // A safety factor of 1.5 on the errors: (9/3)^2 = 9 runs in all.
+    TopUpOptions o;
+    o.safety = 1.5;
+    EXPECT_EQ(planTopUp({run(0.63, 1e-4, 0.06, 1)}, {}, o).points[0].runs_needed, 9);
+}
+
+TEST(TopUpPlan, QueuedTasksCountAndNoSeedIsUsedTwice) {
+    // Seed 1 done, seed 2 pending, seed 3 failed (its seed is taken, but it brings no run),
+    // seed 5 running: 4 runs needed, 1 done + 2 queued, so one new run, with seed 4.
+    const std::vector<OpenTask> open = {
+        queued(0.63, 1e-4, 2, TaskStatus::Pending), queued(0.63, 1e-4, 3, TaskStatus::Failed),
+        queued(0.63, 1e-4, 5, TaskStatus::Running), queued(0.64, 1e-4, 4, TaskStatus::Pending)};
+    TopUpPlan plan = planTopUp({run(0.63, 1e-4, 0.06, 1)}, open, {});
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].queued, 2);
+    EXPECT_EQ(plan.points[0].new_seeds, (std::vector<std::uint64_t>{4}));
+    EXPECT_EQ(plan.pointsWithNewRuns(), 1u);
+    // Planning again once the file's task is queued plans nothing new: topup is idempotent.
+    std::vector<OpenTask> later = open;
+    later.push_back(queued(0.63, 1e-4, 4, TaskStatus::Pending));
+    plan = planTopUp({run(0.63, 1e-4, 0.06, 1)}, later, {});
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_TRUE(plan.points[0].new_seeds.empty());
+    EXPECT_EQ(plan.pointsWithNewRuns(), 0u);
+    EXPECT_EQ(plan.cost, 0.0);
+}
+
+TEST(TopUpPlan, TheCapLimitsNewRunsAndSaysSo) {
+    // 12% needs 16 runs; at most 3 new ones.
+    TopUpOptions o;
+    o.max_new_runs = 3;
+    const TopUpPlan plan = planTopUp({run(0.635, 1e-5, 0.12, 1)}, {}, o);
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].runs_needed, 16);
+    EXPECT_EQ(plan.points[0].new_seeds.size(), 3u);
+    EXPECT_TRUE(plan.points[0].capped());
+}
+
+TEST(TopUpPlan, APointWithoutAnErrorGetsOneRunMore) {
+    ResultRecord r = run(0.63, 1e-4, 0.01, 1);
+    r.sigma.error = NAN;
+    const TopUpPlan plan = planTopUp({r}, {}, {});
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].new_seeds, (std::vector<std::uint64_t>{2}));
+}
+
+TEST(TopUpPlan, RefusesAmbiguousModelsMixedProtocolsAndBadOptions) {
+    const std::vector<ResultRecord> two_laws = {run(0.63, 1e-4, 0.06, 1),
+                                                run(0.63, 1e-4, 0.06, 1, "hertz")};
+    try {
+        planTopUp(two_laws, {}, {});
+        FAIL() << "planned over two models";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+        EXPECT_NE(std::string(e.what()).find("hertz, N = 1728"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("--law"), std::string::npos) << e.what();
+    }
+    TopUpOptions hertz;
+    hertz.law = "hertz";
+    EXPECT_EQ(planTopUp(two_laws, {}, hertz).model.law, "hertz");
+    // Runs of one point with production strains 10 and 20: a new run cannot repeat both.
+    try {
+        planTopUp({run(0.63, 1e-4, 0.06, 1), run(0.63, 1e-4, 0.06, 2, "linear", 20.0)}, {}, {});
+        FAIL() << "planned over two protocols";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("2 + 10, 2 + 20"), std::string::npos) << e.what();
+    }
+    using Edit = void (*)(TopUpOptions&);
+    for (Edit bad : {Edit([](TopUpOptions& o) { o.target = 0.0; }),
+                     Edit([](TopUpOptions& o) { o.target = 1.0; }),
+                     Edit([](TopUpOptions& o) { o.safety = 0.9; }),
+                     Edit([](TopUpOptions& o) { o.max_new_runs = 0; })}) {
+        TopUpOptions o;
+        bad(o);
+        EXPECT_THROW(planTopUp({run(0.63, 1e-4, 0.06, 1)}, {}, o), Error);
+    }
+    EXPECT_THROW(planTopUp({}, {}, {}), Error);
+}
