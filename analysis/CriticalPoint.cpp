@@ -172,11 +172,23 @@ CriticalPoint findCriticalPoint(const ModelTable& table, const CriticalPointOpti
         cp.problem = "no constant-volume results";
         return cp;
     }
+    // The window starts at the smallest measured Gamma at or above gamma_min.
     cp.gamma_lo = gammas.front();
-    cp.gamma_hi = options.gamma_max ? *options.gamma_max : 100.0 * gammas.front();
+    if (options.gamma_min) {
+        const auto first = std::find_if(gammas.begin(), gammas.end(), [&](double g) {
+            return g >= *options.gamma_min * (1 - 1e-9);
+        });
+        if (first == gammas.end()) {
+            cp.problem = "the Gamma window is empty (no Gamma at or above gamma-min " +
+                         fmt(*options.gamma_min) + "; the largest is " + fmt(gammas.back()) + ")";
+            return cp;
+        }
+        cp.gamma_lo = *first;
+    }
+    cp.gamma_hi = options.gamma_max ? *options.gamma_max : 100.0 * cp.gamma_lo;
     if (!(cp.gamma_hi > cp.gamma_lo)) {
         cp.problem = "the Gamma window is empty (gamma-max " + fmt(cp.gamma_hi) +
-                     " is not above the smallest Gamma " + fmt(cp.gamma_lo) + ")";
+                     " is not above its lower end " + fmt(cp.gamma_lo) + ")";
         return cp;
     }
     cp.sigma_shapes = shapes(table, cp.gamma_lo, cp.gamma_hi, &StatePoint::sigma);

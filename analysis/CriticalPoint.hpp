@@ -17,7 +17,11 @@
 namespace jamsweep::analysis {
 
 struct CriticalPointOptions {
-    // Upper end of the low-Gamma window; empty means 100 x the smallest Gamma (two decades).
+    // Lower end of the low-Gamma window; empty means the smallest Gamma measured. A larger one
+    // lets the fits run on the fast end while the slowest rates are still being measured, and
+    // shows how the exponents depend on the window.
+    std::optional<double> gamma_min;
+    // Upper end of the window; empty means 100 x its lower end (two decades).
     std::optional<double> gamma_max;
     // Volume fractions around the sign change used for the interpolation (at least 2).
     int neighbourhood = 4;

@@ -39,6 +39,13 @@ void validate(const AnalysisOptions& o) {
     if (o.critical.gamma_max &&
         !(std::isfinite(*o.critical.gamma_max) && *o.critical.gamma_max > 0))
         invalid("gamma-max: must be > 0, got " + fmt(*o.critical.gamma_max));
+    if (o.critical.gamma_min &&
+        !(std::isfinite(*o.critical.gamma_min) && *o.critical.gamma_min > 0))
+        invalid("gamma-min: must be > 0, got " + fmt(*o.critical.gamma_min));
+    if (o.critical.gamma_min && o.critical.gamma_max &&
+        !(*o.critical.gamma_max > *o.critical.gamma_min))
+        invalid("gamma-max: must be above gamma-min (" + fmt(*o.critical.gamma_min) + "), got " +
+                fmt(*o.critical.gamma_max));
 }
 
 std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& records,

@@ -14,10 +14,11 @@ namespace jamsweep::cli {
 struct AnalysisArguments {
     std::vector<std::string> targets, dbs;
     analysis::AnalysisOptions options;
-    std::optional<double> gamma_max;
+    std::optional<double> gamma_min, gamma_max;
 
     analysis::AnalysisOptions resolved() const {
         analysis::AnalysisOptions o = options;
+        o.critical.gamma_min = gamma_min;
         o.critical.gamma_max = gamma_max;
         return o;
     }
@@ -41,15 +42,20 @@ struct AnalysisArguments {
     }
 };
 
-inline void addAnalysisArguments(CLI::App* cmd, AnalysisArguments& a, bool with_pressures) {
+enum class AnalysisFlags { SourcesOnly, Window, WindowAndPressures };
+
+inline void addAnalysisArguments(CLI::App* cmd, AnalysisArguments& a, AnalysisFlags flags) {
     cmd->add_option("targets", a.targets,
                     "Campaign files (.toml) or databases; their results are combined");
     cmd->add_option("--db", a.dbs, "Results database (repeatable)");
     cmd->add_option("--campaign", a.options.campaign, "Only this campaign's results");
+    if (flags == AnalysisFlags::SourcesOnly) return;
+    cmd->add_option("--gamma-min", a.gamma_min,
+                    "Lower end of the low-Gamma window for nu_c and the exponents (default: the "
+                    "smallest Gamma)");
     cmd->add_option("--gamma-max", a.gamma_max,
-                    "Upper end of the low-Gamma window for nu_c and the exponents (default: 100x "
-                    "the smallest Gamma)");
-    if (!with_pressures) return;
+                    "Upper end of the window (default: 100x its lower end)");
+    if (flags != AnalysisFlags::WindowAndPressures) return;
     cmd->add_option("--pi", a.options.pressures,
                     "Target pressure Pi* of the inversion (repeatable; default: the paper's "
                     "values for the law)");

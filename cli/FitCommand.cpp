@@ -125,7 +125,7 @@ void addFitCommand(CLI::App& app) {
     auto json = std::make_shared<bool>(false);
     CLI::App* cmd =
         app.add_subcommand("fit", "nu_c, alpha, beta and phi per contact law (read-only)");
-    addAnalysisArguments(cmd, *args, false);
+    addAnalysisArguments(cmd, *args, AnalysisFlags::Window);
     cmd->add_flag("--json", *json, "One JSON object, keyed by law");
     cmd->callback([args, json]() {
         analysis::AnalysisOptions o = args->resolved();

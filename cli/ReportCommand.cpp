@@ -15,7 +15,7 @@ void addReportCommand(CLI::App& app) {
     auto gnuplot = std::make_shared<std::string>("gnuplot");
     CLI::App* cmd = app.add_subcommand(
         "report", "The paper's figures (PNG, via gnuplot), their CSVs and report.md");
-    addAnalysisArguments(cmd, *args, true);
+    addAnalysisArguments(cmd, *args, AnalysisFlags::WindowAndPressures);
     cmd->add_option("--out", *out, "Directory to write into (created if missing)")->required();
     cmd->add_option("--gnuplot", *gnuplot, "The gnuplot program")->capture_default_str();
     cmd->callback([args, out, gnuplot]() {

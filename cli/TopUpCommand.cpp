@@ -147,7 +147,7 @@ void addTopUpCommand(CLI::App& app) {
     auto a = std::make_shared<TopUpArguments>();
     CLI::App* cmd = app.add_subcommand(
         "topup", "Write a campaign that adds seeds where Sigma or Pi is above a relative error");
-    addAnalysisArguments(cmd, a->analysis, false);
+    addAnalysisArguments(cmd, a->analysis, AnalysisFlags::SourcesOnly);
     cmd->add_option("--out", a->out, "Campaign file to write (never overwritten)")->required();
     cmd->add_option("--target", a->plan.target, "Relative error of Sigma and Pi to reach")
         ->capture_default_str();

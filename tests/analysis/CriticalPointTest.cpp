@@ -81,6 +81,33 @@ TEST(CriticalPoint, TheWindowCanBeChosen) {
     EXPECT_FALSE(findCriticalPoint(syntheticTable(m, nullptr), o).found);
 }
 
+TEST(CriticalPoint, TheWindowCanStartAboveTheSmallestGamma) {
+    // From 5e-4 (not a grid value): the window starts at the next measured Gamma, 10^-3, and by
+    // default spans two decades, 10^-3 .. 10^-1, five points per nu; the exact power laws at nu_c
+    // still give nu_c and the exponents exactly.
+    const SyntheticModel m;
+    CriticalPointOptions o;
+    o.gamma_min = 5e-4;
+    CriticalPoint cp = findCriticalPoint(syntheticTable(m, nullptr), o);
+    ASSERT_TRUE(cp.found) << cp.problem;
+    EXPECT_NEAR(cp.gamma_lo, 1e-3, 1e-15);
+    EXPECT_NEAR(cp.gamma_hi, 1e-1, 1e-13);
+    EXPECT_EQ(cp.sigma_shapes.front().points, 5);
+    EXPECT_NEAR(cp.nu_c, m.nu_c, 1e-9);
+    EXPECT_NEAR(cp.alpha.value, m.alpha, 1e-9);
+    // With gamma_max as well: 10^-3 .. 10^-2, three points.
+    o.gamma_max = 1e-2;
+    cp = findCriticalPoint(syntheticTable(m, nullptr), o);
+    ASSERT_TRUE(cp.found) << cp.problem;
+    EXPECT_EQ(cp.sigma_shapes.front().points, 3);
+    // Above every measured Gamma: refused with the reason.
+    o = {};
+    o.gamma_min = 1.0;
+    cp = findCriticalPoint(syntheticTable(m, nullptr), o);
+    EXPECT_FALSE(cp.found);
+    EXPECT_NE(cp.problem.find("gamma-min 1"), std::string::npos) << cp.problem;
+}
+
 TEST(CriticalPoint, PhiRelationPropagatesErrors) {
     const PhiRelation r = phiFromExponents(5.0 / 7, 0.01, 4.0 / 7, 0.0, 0.0);
     EXPECT_NEAR(r.phi, 0.2, 1e-12);

@@ -169,6 +169,9 @@ TEST(AnalysisCommands, BadInputGetsOneLineAndExitCode2) {
         {"invert --db " + db + " --pi 1e-3 --i-min 0.5 --i-max 0.1", "i-max"},
         {"fit --db " + db + " --campaign nosuch", "campaign"},
         {"fit --db " + db + " --gamma-max -3", "gamma-max"},
+        {"fit --db " + db + " --gamma-min 0", "gamma-min"},
+        {"fit --db " + db + " --gamma-min 1e-3 --gamma-max 1e-4", "gamma-max"},
+        {"topup --db " + db + " --gamma-max 1e-3 --out x.toml", "gamma-max"},
         {"report --db " + db, "--out"},
     };
     for (const auto& [args, word] : cases) {
