@@ -60,6 +60,17 @@ std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& records,
         a.table = std::move(t);
         a.paper = paperValues(a.table.model.law);
         a.critical = findCriticalPoint(a.table, options.critical);
+        const std::vector<double> gammas = a.table.gammas();
+        for (double lo : gammas) {
+            const auto in_window = std::count_if(gammas.begin(), gammas.end(), [&](double g) {
+                return g >= lo * (1 - 1e-9) && g <= 100.0 * lo * (1 + 1e-9);
+            });
+            if (in_window < 3) break;
+            CriticalPointOptions w = options.critical;
+            w.gamma_min = lo;
+            w.gamma_max = std::min(100.0 * lo, gammas.back()); // the measured end, as labelled
+            a.windows.push_back(findCriticalPoint(a.table, w));
+        }
         a.energy = energyBalance(a.table, a.critical.found ? std::optional<double>(a.critical.nu_c)
                                                            : std::nullopt);
         if (options.invert && !options.pressures.empty()) a.pressures = options.pressures;

@@ -26,6 +26,10 @@ struct ModelAnalysis {
     ModelTable table;
     PaperValues paper;
     CriticalPoint critical;
+    // The same fits over two-decade windows starting at each measured Gamma (those holding at
+    // least three Gamma values), slowest first: how nu_c and the exponents move as the window
+    // goes towards Gamma -> 0, where the paper's exponents are defined.
+    std::vector<CriticalPoint> windows;
     EnergyBalance energy;
     std::vector<double> pressures;
     std::vector<InversionPoint> inversion;  // every Gamma for every Pi*, in that order

@@ -157,6 +157,30 @@ std::vector<std::filesystem::path> ModelReport::writeData() {
         out.push_back(f.commit());
     }
     {
+        CsvFile f(file("windows.csv"),
+                  {"gamma_min", "gamma_max", "nu_c", "nu_c_err", "nu_c_sigma", "nu_c_sigma_err",
+                   "nu_c_pi", "nu_c_pi_err", "alpha", "alpha_err", "beta", "beta_err", "phi",
+                   "phi_err", "problem"});
+        for (const CriticalPoint& w : m_a.windows) {
+            f.add(w.gamma_lo).add(w.gamma_hi);
+            auto maybe = [&](bool found, double v, double e) {
+                if (found)
+                    f.add(v).add(e);
+                else
+                    f.addEmpty().addEmpty();
+            };
+            maybe(w.found, w.nu_c, w.nu_c_err);
+            maybe(w.from_sigma.found, w.from_sigma.nu, w.from_sigma.nu_err);
+            maybe(w.from_pi.found, w.from_pi.nu, w.from_pi.nu_err);
+            maybe(w.alpha.found, w.alpha.value, w.alpha.error);
+            maybe(w.beta.found, w.beta.value, w.beta.error);
+            maybe(w.found, w.phi, w.phi_err);
+            f.add(w.found ? std::string() : w.problem);
+            f.endRow();
+        }
+        out.push_back(f.commit());
+    }
+    {
         CsvFile f(file("nu-c.csv"), {"nu", "sigma_points", "sigma_curvature", "sigma_curvature_err",
                                      "sigma_slope", "sigma_slope_err", "pi_points", "pi_curvature",
                                      "pi_curvature_err", "pi_slope", "pi_slope_err"});
@@ -505,6 +529,27 @@ std::string ModelReport::markdown(const std::vector<std::filesystem::path>& figu
           << fmt("%.1f", a.energy.identity_max_pull) << "σ)";
     s << " | 0 (steady-state identity) | |\n\n";
 
+    if (a.windows.size() > 1) {
+        s << "Window dependence: the same fits over two decades of Γ from each measured Γ (the "
+             "exponents are defined as Γ → 0, so the slowest window is the one to compare; the "
+             "drift shows how far the fast windows are from that limit):\n\n"
+             "| window | ν_c (from Σ; from Π) | α | β | φ |\n|---|---|---|---|---|\n";
+        for (const CriticalPoint& w : a.windows) {
+            s << "| " << g(w.gamma_lo) << " … " << g(w.gamma_hi) << " | ";
+            if (!w.found) {
+                s << "not found: " << w.problem << " | | | |\n";
+                continue;
+            }
+            s << pm(w.nu_c, w.nu_c_err) << " ("
+              << (w.from_sigma.found ? pm(w.from_sigma.nu, w.from_sigma.nu_err) : "none") << "; "
+              << (w.from_pi.found ? pm(w.from_pi.nu, w.from_pi.nu_err) : "none") << ") | "
+              << (w.alpha.found ? pm(w.alpha.value, w.alpha.error) : "—") << " | "
+              << (w.beta.found ? pm(w.beta.value, w.beta.error) : "—") << " | "
+              << pm(w.phi, w.phi_err) << " |\n";
+        }
+        s << "\n";
+    }
+
     const auto bad = a.imprecise();
     s << "Precision: " << bad.size() << " of " << a.table.points.size()
       << " state points have a relative error of Σ or Π above 3%";
@@ -575,9 +620,10 @@ std::string ModelReport::markdown(const std::vector<std::filesystem::path>& figu
     for (const std::filesystem::path& f : figures)
         s << "![" << f.stem().string() << "](" << f.filename().string() << ")\n\n";
     s << "Data: `" << m_slug << "-flow-curves.csv`, `" << m_slug << "-nu-c.csv`, `" << m_slug
-      << "-energy-balance.csv`, `" << m_slug << "-inversion.csv`, `" << m_slug
-      << "-friction-fits.csv`" << (a.direct.empty() ? "" : ", `" + m_slug + "-direct.csv`")
-      << "; figure scripts `" << m_slug << "-*.gp`.\n\n";
+      << "-windows.csv`, `" << m_slug << "-energy-balance.csv`, `" << m_slug << "-inversion.csv`, `"
+      << m_slug << "-friction-fits.csv`"
+      << (a.direct.empty() ? "" : ", `" + m_slug + "-direct.csv`") << "; figure scripts `" << m_slug
+      << "-*.gp`.\n\n";
     return s.str();
 }
 

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include "RunBinary.hpp"
 #include "store/ResultStore.hpp"
@@ -192,10 +194,10 @@ TEST(ReportCommand, WritesEveryFileItPromisesFromARealCampaign) {
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_NE(o.out.find("open " + out.string() + "/report.md"), std::string::npos) << o.out;
     for (const char* f :
-         {"linear-flow-curves.csv", "linear-nu-c.csv", "linear-energy-balance.csv",
-          "linear-inversion.csv", "linear-friction-fits.csv", "report.md", "linear-sigma-gamma.gp",
-          "linear-pi-gamma.gp", "linear-energy-balance.gp", "linear-sigma-gamma.png",
-          "linear-pi-gamma.png", "linear-energy-balance.png"}) {
+         {"linear-flow-curves.csv", "linear-nu-c.csv", "linear-windows.csv",
+          "linear-energy-balance.csv", "linear-inversion.csv", "linear-friction-fits.csv",
+          "report.md", "linear-sigma-gamma.gp", "linear-pi-gamma.gp", "linear-energy-balance.gp",
+          "linear-sigma-gamma.png", "linear-pi-gamma.png", "linear-energy-balance.png"}) {
         ASSERT_TRUE(fs::exists(out / f)) << f;
         EXPECT_GT(fs::file_size(out / f), 50u) << f;
     }
@@ -407,4 +409,40 @@ TEST(TopUpCommand, WritesACampaignOfNewSeedsThatRunsAndCombines) {
     EXPECT_EQ(none.exit_code, 0) << none.out;
     EXPECT_NE(none.out.find("nothing to top up"), std::string::npos) << none.out;
     EXPECT_FALSE(fs::exists(d / "none.toml"));
+}
+
+TEST(ReportCommand, EveryWindowOfExactPowerLawsGivesTheSameAnswers) {
+    // The synthetic flow curves are exact power laws at nu_c and bend by the same curvature in
+    // every window, so each two-decade window, 1e-5 .. 1e-3 up to 1e-2 .. 1e-1 (seven: the next
+    // would hold two Gamma), must give nu_c, alpha and beta exactly.
+    const fs::path out = freshDir("windows");
+    const Outcome o =
+        runJamsweep("report --db " + syntheticDatabase().string() + " --out " + out.string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    std::ifstream csv(out / "linear-windows.csv");
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line.rfind("gamma_min,gamma_max,nu_c,nu_c_err,", 0), 0u) << line;
+    const jamsweep::test::SyntheticModel m;
+    std::vector<double> starts;
+    double last_max = 0.0;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> cells;
+        std::stringstream row(line);
+        for (std::string cell; std::getline(row, cell, ',');)
+            cells.push_back(cell);
+        ASSERT_GE(cells.size(), 14u) << line;
+        starts.push_back(std::stod(cells[0]));
+        last_max = std::stod(cells[1]);
+        EXPECT_NEAR(std::stod(cells[2]), m.nu_c, 1e-9) << line;
+        EXPECT_NEAR(std::stod(cells[8]), m.alpha, 1e-9) << line;
+        EXPECT_NEAR(std::stod(cells[10]), m.beta, 1e-9) << line;
+        EXPECT_NEAR(std::stod(cells[12]), 0.2, 1e-9) << line;
+    }
+    ASSERT_EQ(starts.size(), 7u);
+    EXPECT_NEAR(starts.front(), 1e-5, 1e-18);
+    EXPECT_NEAR(starts.back(), 1e-2, 1e-15);
+    EXPECT_NEAR(last_max, 0.1, 1e-12); // clipped to the largest Gamma measured
+    const std::string md = jamsweep::test::slurp(out / "report.md");
+    EXPECT_NE(md.find("| 1e-05 … 0.001 | 0.6437"), std::string::npos) << md;
 }
