@@ -65,7 +65,7 @@ std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& records,
             const auto in_window = std::count_if(gammas.begin(), gammas.end(), [&](double g) {
                 return g >= lo * (1 - 1e-9) && g <= 100.0 * lo * (1 + 1e-9);
             });
-            if (in_window < 3) break;
+            if (in_window < 3) continue; // a sparse stretch; later windows may hold more
             CriticalPointOptions w = options.critical;
             w.gamma_min = lo;
             w.gamma_max = std::min(100.0 * lo, gammas.back()); // the measured end, as labelled

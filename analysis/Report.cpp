@@ -2,10 +2,8 @@
 #include "store/UtcTime.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <map>
 #include <sstream>
 

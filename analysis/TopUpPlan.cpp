@@ -42,17 +42,28 @@ bool sameModel(const Row& r, const ModelKey& m) {
     return r.law == m.law && r.n == m.n && r.eta == m.eta && r.dt == m.dt;
 }
 
-// Runs in all so that max(sigma_rel, pi_rel) * safety falls to the target; a point with no error
-// gets one run more (at least two), so that a scatter can be seen.
-int runsNeeded(const StatePoint& p, double rel, const TopUpOptions& o) {
-    if (!std::isfinite(rel)) return std::max(2, p.runs + 1);
-    const double ratio = rel * o.safety / o.target;
-    return std::max(p.runs + 1, static_cast<int>(std::ceil(p.runs * ratio * ratio - 1e-9)));
+// The larger of two relative errors, ignoring one that is not finite (NaN: not measured).
+double largerFinite(double a, double b) {
+    if (!std::isfinite(a)) return std::isfinite(b) ? b : NAN;
+    return std::isfinite(b) ? std::max(a, b) : a;
+}
+
+// Runs in all so that rel * safety falls to the target under 1/sqrt(runs), and at least one more
+// when an error is missing, so that a scatter can be seen. Counted in double and clamped before
+// the cast: a mean near zero gives a huge ratio.
+int runsNeeded(int runs, double rel, bool missing_error, const TopUpOptions& o) {
+    double needed = runs + 1.0;
+    if (std::isfinite(rel)) {
+        const double ratio = rel * o.safety / o.target;
+        needed = std::max(needed, std::ceil(runs * ratio * ratio - 1e-9));
+    }
+    if (missing_error) needed = std::max(needed, std::max(2.0, runs + 1.0));
+    return static_cast<int>(std::min(needed, 1e6));
 }
 
 } // namespace
 
-TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<OpenTask>& open,
+TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<ListedTask>& tasks,
                     const TopUpOptions& o) {
     if (!(o.target > 0.0 && o.target < 1.0))
         throwInvalid("target: a relative error in (0, 1) is needed, got " + number(o.target));
@@ -85,13 +96,13 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<
     for (const StatePoint& p : table.points) {
         const double sigma_rel = std::abs(p.sigma.error / p.sigma.value);
         const double pi_rel = std::abs(p.pi.error / p.pi.value);
-        if (sigma_rel <= o.target && pi_rel <= o.target) continue;
+        const double rel = largerFinite(sigma_rel, pi_rel);
+        const bool missing_error = !std::isfinite(sigma_rel) || !std::isfinite(pi_rel);
+        if (!missing_error && rel * o.safety <= o.target) continue;
         TopUpPoint t;
         t.nu = p.nu, t.gamma = p.gamma, t.sigma_rel = sigma_rel, t.pi_rel = pi_rel;
         t.runs = p.runs;
-        const double rel =
-            std::isfinite(sigma_rel) && std::isfinite(pi_rel) ? std::max(sigma_rel, pi_rel) : NAN;
-        t.runs_needed = runsNeeded(p, rel, o);
+        t.runs_needed = runsNeeded(p.runs, rel, missing_error, o);
         std::set<std::uint64_t> used;
         for (const ResultRecord& r : records)
             if (!r.constant_pressure && sameModel(r, table.model) && sameGridValue(r.nu, p.nu) &&
@@ -99,11 +110,11 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<
                 used.insert(static_cast<std::uint64_t>(r.seed));
                 protocols.emplace(r.equilibrate_strain, r.production_strain);
             }
-        for (const OpenTask& q : open)
+        for (const ListedTask& q : tasks)
             if (!q.constant_pressure && sameModel(q, table.model) && sameGridValue(q.nu, p.nu) &&
                 sameGridValue(q.gamma, p.gamma)) {
                 used.insert(static_cast<std::uint64_t>(q.seed));
-                t.queued += q.status == TaskStatus::Failed ? 0 : 1;
+                t.queued += q.status == TaskStatus::Pending || q.status == TaskStatus::Running;
             }
         const int add = std::clamp(t.runs_needed - t.runs - t.queued, 0, o.max_new_runs);
         for (std::uint64_t seed = 1; static_cast<int>(t.new_seeds.size()) < add; ++seed)

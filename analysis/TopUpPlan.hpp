@@ -8,6 +8,7 @@
 
 #include "analysis/StatePoint.hpp"
 #include "store/ResultReader.hpp"
+#include "store/TaskListing.hpp"
 
 namespace jamsweep::analysis {
 
@@ -24,8 +25,8 @@ struct TopUpPoint {
     double nu = 0.0, gamma = 0.0;
     double sigma_rel = 0.0, pi_rel = 0.0; // now (NaN where a run has no error)
     int runs = 0;                         // finished runs so far
-    int queued = 0;                       // pending or running tasks of the point (their runs come)
-    int runs_needed = 0;                  // in all, before the max_new_runs cap
+    int queued = 0;      // pending or running tasks of the point, in any campaign (their runs come)
+    int runs_needed = 0; // in all, before the max_new_runs cap
     std::vector<std::uint64_t> new_seeds; // the smallest seeds no task of the point has
     int runsInAll() const { return runs + queued + static_cast<int>(new_seeds.size()); }
     bool capped() const { return runsInAll() < runs_needed; }
@@ -43,11 +44,15 @@ struct TopUpPlan {
     std::size_t pointsWithNewRuns() const;
 };
 
-// `open`: the databases' tasks without a result (readOpenTasks), whose seeds are never reused.
-// Throws Error(InvalidInput) for options out of range, for no constant-volume results, when more
-// than one model matches (naming them), and when the points to top up were run with different
-// strains (the new runs must repeat the old protocol for their means to combine).
-TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<OpenTask>& open,
+// `tasks`: every task of the databases (listTasks), of every campaign and status; no seed any of
+// them has at a point is planned again there. A point is planned when the larger of its Sigma
+// and Pi relative errors, times the safety factor, is above the target, or when either has no
+// error. Failed tasks are not counted as runs to come (resume may retry them; planning again
+// after that sees them). Throws Error(InvalidInput) for options out of range, for no
+// constant-volume results, when more than one model matches (naming them), and when the points to
+// top up were run with different strains (the new runs must repeat the old protocol for their means
+// to combine).
+TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<ListedTask>& tasks,
                     const TopUpOptions& options);
 
 } // namespace jamsweep::analysis

@@ -1,10 +1,12 @@
 #include "cli/TopUpCommand.hpp"
-#include "store/UtcTime.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,6 +18,8 @@
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ResultReader.hpp"
+#include "store/TaskListing.hpp"
+#include "store/UtcTime.hpp"
 #include "sweep/Campaign.hpp"
 
 namespace jamsweep::cli {
@@ -38,9 +42,16 @@ std::string exact(double v) {
     return s;
 }
 
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 std::string percent(double rel) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, std::isfinite(rel) ? "%.1f%%" : "no error", 100.0 * rel);
+    if (std::isnan(rel)) return "no error";
+    std::snprintf(buf, sizeof buf, std::isfinite(rel) ? "%.1f%%" : "infinite", 100.0 * rel);
     return buf;
 }
 
@@ -101,16 +112,57 @@ std::string campaignText(const TopUpArguments& a, const analysis::TopUpPlan& pla
     return s + "]\n";
 }
 
+// Writes text to a new file `out`, never replacing one: a private temporary beside it is filled
+// and flushed, then hard-linked to `out` (link fails if `out` exists, with no window for a race)
+// and removed.
+void writeNewFile(const std::filesystem::path& out, const std::string& text) {
+    const std::filesystem::path tmp = out.string() + ".topup-" + std::to_string(getpid()) + ".tmp";
+    std::error_code ec;
+    {
+        std::ofstream f(tmp, std::ios::out | std::ios::trunc);
+        f << text;
+        if (!f.flush()) {
+            std::filesystem::remove(tmp, ec);
+            throw Error(ErrorCode::Storage, out.string() + ": cannot write the campaign file");
+        }
+    }
+    const int linked = link(tmp.c_str(), out.c_str());
+    const int link_errno = errno;
+    std::filesystem::remove(tmp, ec);
+    if (linked != 0)
+        throw Error(link_errno == EEXIST ? ErrorCode::InvalidInput : ErrorCode::Storage,
+                    "out: " + out.string() +
+                        (link_errno == EEXIST ? " exists; topup never overwrites a file"
+                                              : ": cannot write the campaign file (" +
+                                                    std::string(std::strerror(link_errno)) + ")"));
+}
+
 void run(const TopUpArguments& a) {
     const std::filesystem::path out = a.out;
     std::error_code ec;
     if (std::filesystem::exists(out, ec))
         throwInvalid("out: " + out.string() +
                      " exists; topup never overwrites a file (remove it or choose another)");
+    const std::string name = a.name.empty() ? out.stem().string() : a.name;
+    if (const std::string problem = campaignNameProblem(name); !problem.empty())
+        throwInvalid((a.name.empty() ? "out: the file's stem is the campaign name, which "
+                                     : "name: the campaign name ") +
+                     problem + (a.name.empty() ? " (give --name)" : ""));
+    const std::vector<std::filesystem::path> databases = a.analysis.databases();
+    // A campaign run into a database that holds one of the same name would replace its text.
+    for (const std::filesystem::path& db : distinctDatabases(databases)) {
+        ResultStore store = ResultStore::openForReading(db);
+        for (const StoredCampaign& c : store.campaigns())
+            if (c.name == name)
+                throwInvalid("name: " + db.string() + " already holds a campaign '" + name +
+                             "'; choose another with --name");
+    }
     const analysis::TopUpPlan plan =
-        analysis::planTopUp(a.analysis.records(), readOpenTasks(a.analysis.databases()), a.plan);
-    std::printf("%s: %zu of %zu state points above %g%%\n", analysis::describe(plan.model).c_str(),
-                plan.points.size(), plan.points_checked, 100.0 * a.plan.target);
+        analysis::planTopUp(a.analysis.records(), listTasks(databases), a.plan);
+    std::printf("%s: %zu of %zu state points above %g%%%s\n",
+                analysis::describe(plan.model).c_str(), plan.points.size(), plan.points_checked,
+                100.0 * a.plan.target,
+                a.plan.safety > 1.0 ? (" (errors x " + number(a.plan.safety) + ")").c_str() : "");
     for (const analysis::TopUpPoint& p : plan.points)
         std::printf("  %s\n", pointLine(p).c_str());
     if (plan.pointsWithNewRuns() == 0) {
@@ -119,24 +171,10 @@ void run(const TopUpArguments& a) {
                         : "their queued tasks bring the runs they need; no file written\n");
         return;
     }
-    const std::string name = a.name.empty() ? out.stem().string() : a.name;
     const std::string text = campaignText(a, plan, name);
     // The file must be one jamsweep runs: parse it and expand every task before writing it.
     expandTasks(parseCampaign(text, out.string()));
-    const std::filesystem::path tmp = out.string() + ".tmp";
-    {
-        std::ofstream f(tmp);
-        f << text;
-        if (!f.flush()) {
-            std::filesystem::remove(tmp, ec);
-            throw Error(ErrorCode::Storage, out.string() + ": cannot write the campaign file");
-        }
-    }
-    std::filesystem::rename(tmp, out, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(ErrorCode::Storage, out.string() + ": cannot write the campaign file");
-    }
+    writeNewFile(out, text);
     std::printf("wrote %s: %zu new runs, %.3g particle-steps. Run it with:\n  jamsweep run %s\n",
                 out.c_str(), plan.newRuns(), plan.cost, out.c_str());
 }

@@ -34,7 +34,8 @@ for c in "${campaigns[@]}"; do
 done
 if ((report_only == 0)); then
   for c in "${campaigns[@]}"; do
-    "$j" run "campaigns/$c.toml" --threads "$threads"
+    # Cheapest tasks first: an interrupted run still leaves a whole grid's fast end to analyse.
+    "$j" run "campaigns/$c.toml" --threads "$threads" --order shortest-first
   done
 fi
 dbs=()

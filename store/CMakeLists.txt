@@ -3,7 +3,8 @@ add_library(jamsweep_store
     ProcessLock.cpp
     ResultReader.cpp
     ResultStore.cpp
-    RunFile.cpp)
+    RunFile.cpp
+    TaskListing.cpp)
 target_include_directories(jamsweep_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jamsweep_store PUBLIC jamsweep_engine SQLite::SQLite3 hdf5::hdf5)
 # The run files' /h5md/creator@version comes from the generated jamsweep_version.hpp.

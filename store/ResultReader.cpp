@@ -37,8 +37,10 @@ std::vector<std::string> campaignNames(ResultStore& store) {
 
 std::vector<ResultRecord> query(ResultStore& store, const std::string& campaign);
 
-// The databases, each once (compared by canonical path).
-std::vector<std::filesystem::path> distinct(const std::vector<std::filesystem::path>& databases) {
+} // namespace
+
+std::vector<std::filesystem::path>
+distinctDatabases(const std::vector<std::filesystem::path>& databases) {
     std::vector<std::filesystem::path> out, seen;
     for (const std::filesystem::path& db : databases) {
         std::error_code ec;
@@ -49,8 +51,6 @@ std::vector<std::filesystem::path> distinct(const std::vector<std::filesystem::p
     }
     return out;
 }
-
-} // namespace
 
 std::vector<ResultRecord> readResults(ResultStore& store, const std::string& campaign) {
     if (!campaign.empty()) {
@@ -67,7 +67,8 @@ std::vector<ResultRecord> readResults(const std::vector<std::filesystem::path>& 
     std::vector<ResultRecord> out;
     std::vector<std::string> all_names;
     bool found = campaign.empty();
-    for (const std::filesystem::path& db : distinct(databases)) { // one named twice is read once
+    for (const std::filesystem::path& db :
+         distinctDatabases(databases)) { // one named twice is read once
         ResultStore store = ResultStore::openForReading(db);
         const auto names = campaignNames(store);
         all_names.insert(all_names.end(), names.begin(), names.end());
@@ -80,30 +81,6 @@ std::vector<ResultRecord> readResults(const std::vector<std::filesystem::path>& 
     if (!found)
         unknownCampaign(campaign, databases.size() == 1 ? databases[0].string() : "the databases",
                         all_names);
-    return out;
-}
-
-std::vector<OpenTask> readOpenTasks(const std::vector<std::filesystem::path>& databases) {
-    std::vector<OpenTask> out;
-    for (const std::filesystem::path& db : distinct(databases)) {
-        ResultStore store = ResultStore::openForReading(db);
-        auto st = store.database().prepare(
-            "SELECT law, n, eta, dt, ensemble, nu, gamma, seed, status FROM tasks WHERE status != "
-            "'done' ORDER BY id");
-        while (st.step()) {
-            OpenTask t;
-            t.law = st.getText(0);
-            t.n = st.getInt(1);
-            t.eta = st.getDouble(2);
-            t.dt = st.getDouble(3);
-            t.constant_pressure = st.getText(4) == "constant-pressure";
-            t.nu = st.getDouble(5);
-            t.gamma = st.getDouble(6);
-            t.seed = st.getInt(7);
-            t.status = parseStatus(st.getText(8));
-            out.push_back(std::move(t));
-        }
-    }
     return out;
 }
 

@@ -41,20 +41,8 @@ std::vector<ResultRecord> readResults(ResultStore& store, const std::string& cam
 std::vector<ResultRecord> readResults(const std::vector<std::filesystem::path>& databases,
                                       const std::string& campaign = {});
 
-// A task that has no result yet (pending, running or failed), as a planner of new runs needs it:
-// its seed is taken, and a pending or running one will bring its run.
-struct OpenTask {
-    std::string law;
-    std::int64_t n = 0;
-    double eta = 0.0, dt = 0.0;
-    bool constant_pressure = false;
-    double nu = 0.0, gamma = 0.0; // nu: the task's (constant volume) volume fraction
-    std::int64_t seed = 0;
-    TaskStatus status = TaskStatus::Pending;
-};
-
-// Every task without a result in the databases (each opened read-only; one named twice is read
-// once), of every campaign.
-std::vector<OpenTask> readOpenTasks(const std::vector<std::filesystem::path>& databases);
+// The databases, each once (compared by canonical path), in the order given.
+std::vector<std::filesystem::path>
+distinctDatabases(const std::vector<std::filesystem::path>& databases);
 
 } // namespace jamsweep

@@ -207,15 +207,8 @@ void CampaignParser::readCampaign(const toml::table& t, Campaign& c) {
     checkKeys(t, "campaign", {"name", "description"});
     const toml::node& name = *required(t, "campaign", "name");
     c.name = string(name, "campaign.name");
-    // The name becomes part of file names and CLI arguments.
-    const bool ok_chars = std::all_of(c.name.begin(), c.name.end(), [](char ch) {
-        return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
-               ch == '_' || ch == '-';
-    });
-    if (c.name.empty() || c.name.size() > kMaxNameLength || !ok_chars)
-        fail(name, "campaign.name",
-             "must be 1 to " + std::to_string(kMaxNameLength) +
-                 " characters from A-Z, a-z, 0-9, '_' and '-', got '" + c.name + "'");
+    if (const std::string problem = campaignNameProblem(c.name); !problem.empty())
+        fail(name, "campaign.name", problem);
     if (const toml::node* d = t.get("description"))
         c.description = string(*d, "campaign.description");
 }
@@ -654,6 +647,18 @@ std::string sourceOf(const Campaign& c) {
 }
 
 } // namespace
+
+std::string campaignNameProblem(std::string_view name) {
+    // The name becomes part of file names and CLI arguments.
+    const bool ok_chars = std::all_of(name.begin(), name.end(), [](char ch) {
+        return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
+               ch == '_' || ch == '-';
+    });
+    if (name.empty() || name.size() > kMaxNameLength || !ok_chars)
+        return "must be 1 to " + std::to_string(kMaxNameLength) +
+               " characters from A-Z, a-z, 0-9, '_' and '-', got '" + std::string(name) + "'";
+    return {};
+}
 
 Campaign parseCampaign(std::string_view text, const std::string& source_name) {
     return CampaignParser(source_name).parse(text);

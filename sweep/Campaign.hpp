@@ -43,6 +43,9 @@ struct Campaign {
     std::vector<GridPoint> points;
 };
 
+// Empty when the name is a valid campaign name, else what is wrong with it.
+std::string campaignNameProblem(std::string_view name);
+
 // Throws Error(InvalidInput) with one line "<source_name>:<line>: <key>: <what is wrong>".
 Campaign parseCampaign(std::string_view text, const std::string& source_name);
 // Reads and parses the file; a missing or unreadable file is an InvalidInput error naming it.

@@ -157,7 +157,8 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
     std::erase_if(tasks, [&](const TaskRow& t) { return s.given_up.count(t.id) > 0; });
     const std::filesystem::path runs = std::filesystem::absolute(store.runsDirectory());
     orderTasks(tasks, opt.order, [&runs](const TaskRow& t) {
-        return std::filesystem::exists(runs / t.spec.run_file);
+        std::error_code ec; // unreadable counts as not started: the task then starts afresh
+        return std::filesystem::exists(runs / t.spec.run_file, ec);
     });
     std::map<std::int64_t, std::size_t> index_of;
     for (std::size_t i = 0; i < tasks.size(); ++i)

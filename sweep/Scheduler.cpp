@@ -52,7 +52,8 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
     report.threads = threads;
     const std::filesystem::path runs = store.runsDirectory();
     orderTasks(tasks, options.order, [&runs](const TaskRow& t) {
-        return std::filesystem::exists(runs / t.spec.run_file);
+        std::error_code ec; // unreadable counts as not started: the task then starts afresh
+        return std::filesystem::exists(runs / t.spec.run_file, ec);
     });
     const auto t0 = std::chrono::steady_clock::now();
 

@@ -69,6 +69,7 @@ add_executable(analysis_tests
     analysis/CriticalPointTest.cpp
     analysis/EnergyBalanceTest.cpp
     analysis/InversionTest.cpp
+    analysis/ModelAnalysisTest.cpp
     analysis/MonotoneInterpolantTest.cpp
     analysis/StatePointTest.cpp
     analysis/TopUpPlanTest.cpp

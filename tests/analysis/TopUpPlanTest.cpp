@@ -36,9 +36,12 @@ ResultRecord run(double nu, double gamma, double rel, std::int64_t seed,
     return r;
 }
 
-OpenTask queued(double nu, double gamma, std::int64_t seed, TaskStatus status) {
-    OpenTask t;
-    t.law = "linear", t.n = 1728, t.eta = 1.0, t.dt = 0.05;
+ListedTask queued(double nu, double gamma, std::int64_t seed, TaskStatus status,
+                  const std::string& law = "linear") {
+    ListedTask t;
+    t.hash = "q" + law + std::to_string(nu) + "/" + std::to_string(gamma) + "/" +
+             std::to_string(seed);
+    t.law = law, t.n = 1728, t.eta = 1.0, t.dt = 0.05;
     t.nu = nu, t.gamma = gamma, t.seed = seed, t.status = status;
     return t;
 }
@@ -70,7 +73,7 @@ TEST(TopUpPlan, CountsRunsFromTheInverseSquareLawAndTakesTheSmallestFreeSeeds) {
 TEST(TopUpPlan, QueuedTasksCountAndNoSeedIsUsedTwice) {
     // Seed 1 done, seed 2 pending, seed 3 failed (its seed is taken, but it brings no run),
     // seed 5 running: 4 runs needed, 1 done + 2 queued, so one new run, with seed 4.
-    const std::vector<OpenTask> open = {
+    const std::vector<ListedTask> open = {
         queued(0.63, 1e-4, 2, TaskStatus::Pending), queued(0.63, 1e-4, 3, TaskStatus::Failed),
         queued(0.63, 1e-4, 5, TaskStatus::Running), queued(0.64, 1e-4, 4, TaskStatus::Pending)};
     TopUpPlan plan = planTopUp({run(0.63, 1e-4, 0.06, 1)}, open, {});
@@ -79,7 +82,7 @@ TEST(TopUpPlan, QueuedTasksCountAndNoSeedIsUsedTwice) {
     EXPECT_EQ(plan.points[0].new_seeds, (std::vector<std::uint64_t>{4}));
     EXPECT_EQ(plan.pointsWithNewRuns(), 1u);
     // Planning again once the file's task is queued plans nothing new: topup is idempotent.
-    std::vector<OpenTask> later = open;
+    std::vector<ListedTask> later = open;
     later.push_back(queued(0.63, 1e-4, 4, TaskStatus::Pending));
     plan = planTopUp({run(0.63, 1e-4, 0.06, 1)}, later, {});
     ASSERT_EQ(plan.points.size(), 1u);
@@ -138,4 +141,45 @@ TEST(TopUpPlan, RefusesAmbiguousModelsMixedProtocolsAndBadOptions) {
         EXPECT_THROW(planTopUp({run(0.63, 1e-4, 0.06, 1)}, {}, o), Error);
     }
     EXPECT_THROW(planTopUp({}, {}, {}), Error);
+}
+
+TEST(TopUpPlan, TheSafetyFactorAlsoChoosesThePoints) {
+    // 2.8% is within 3%, but not once multiplied by 1.5 (4.2%): then (4.2/3)^2 = 1.96, 2 runs.
+    const std::vector<ResultRecord> r = {run(0.63, 1e-4, 0.028, 1)};
+    EXPECT_TRUE(planTopUp(r, {}, {}).points.empty());
+    TopUpOptions o;
+    o.safety = 1.5;
+    const TopUpPlan plan = planTopUp(r, {}, o);
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].runs_needed, 2);
+}
+
+TEST(TopUpPlan, SeedsOfEveryTaskAtThePointAreTakenButOnlyItsOwnModelCounts) {
+    // Seed 2 is done in another campaign (not among the records, as with --campaign), seed 3 is
+    // a constant-pressure task and seed 4 a Hertz task at the same nu and Gamma: only seed 2 is
+    // taken, and none of them is a run to come.
+    ListedTask cp = queued(0.63, 1e-4, 3, TaskStatus::Pending);
+    cp.constant_pressure = true;
+    const std::vector<ListedTask> tasks = {queued(0.63, 1e-4, 2, TaskStatus::Done), cp,
+                                           queued(0.63, 1e-4, 4, TaskStatus::Pending, "hertz")};
+    const TopUpPlan plan = planTopUp({run(0.63, 1e-4, 0.06, 1)}, tasks, {});
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].queued, 0);
+    EXPECT_EQ(plan.points[0].new_seeds, (std::vector<std::uint64_t>{3, 4, 5}));
+}
+
+TEST(TopUpPlan, AMissingErrorDoesNotHideTheOtherAndHugeRatiosAreClamped) {
+    // No Sigma error, Pi at 12%: the 12% counts, (12/3)^2 = 16 runs.
+    ResultRecord r = run(0.63, 1e-4, 0.12, 1);
+    r.sigma.error = NAN;
+    TopUpOptions o;
+    o.max_new_runs = 100;
+    EXPECT_EQ(planTopUp({r}, {}, o).points[0].runs_needed, 16);
+    // A mean of almost zero: a ratio of 1e12 is clamped, not cast out of range.
+    ResultRecord z = run(0.63, 1e-4, 0.01, 1);
+    z.sigma.value = 1e-300;
+    const TopUpPlan plan = planTopUp({z}, {}, o);
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].runs_needed, 1000000);
+    EXPECT_EQ(plan.points[0].new_seeds.size(), 100u);
 }

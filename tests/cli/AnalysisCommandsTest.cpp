@@ -173,7 +173,13 @@ TEST(AnalysisCommands, BadInputGetsOneLineAndExitCode2) {
         {"fit --db " + db + " --gamma-max -3", "gamma-max"},
         {"fit --db " + db + " --gamma-min 0", "gamma-min"},
         {"fit --db " + db + " --gamma-min 1e-3 --gamma-max 1e-4", "gamma-max"},
-        {"topup --db " + db + " --gamma-max 1e-3 --out x.toml", "gamma-max"},
+        {"topup --db " + db + " --gamma-max 1e-3 --out " +
+             (freshDir("bad-topup") / "x.toml").string(),
+         "gamma-max"},
+        {"topup --db " + db + " --out " + (freshDir("bad-topup") / "x.v2.toml").string(), "--name"},
+        {"topup --db " + db + " --name synthetic --out " +
+             (freshDir("bad-topup") / "x.toml").string(),
+         "already holds a campaign 'synthetic'"},
         {"report --db " + db, "--out"},
     };
     for (const auto& [args, word] : cases) {

@@ -10,6 +10,7 @@
 
 #include "engine/Error.hpp"
 #include "store/ResultStore.hpp"
+#include "store/TaskListing.hpp"
 
 using namespace jamsweep;
 namespace fs = std::filesystem;
@@ -449,4 +450,41 @@ TEST(ResultStore, ReadsAVersion1DatabaseWithoutChangingIt) {
     EXPECT_EQ(readBytes(db), before);
     sql::Database d(db, sql::Database::Mode::ReadOnly);
     EXPECT_EQ(d.queryInt("PRAGMA user_version"), 1);
+}
+
+TEST(TaskListing, ReadsAVersion1DatabaseAndCountsATaskInTwoDatabasesOnce) {
+    const fs::path dir = freshDir("listing");
+    writeV1Database(dir / "v1.sqlite");
+    const std::string v1_before = readBytes(dir / "v1.sqlite");
+    const std::vector<ListedTask> v1 = listTasks({dir / "v1.sqlite"});
+    ASSERT_EQ(v1.size(), 1u);
+    EXPECT_EQ(v1[0].hash, "h-old");
+    EXPECT_EQ(v1[0].law, "linear");
+    EXPECT_FALSE(v1[0].constant_pressure);
+    EXPECT_DOUBLE_EQ(v1[0].nu, 0.64);
+    EXPECT_EQ(v1[0].seed, 1);
+    EXPECT_EQ(v1[0].status, TaskStatus::Done);
+    EXPECT_EQ(readBytes(dir / "v1.sqlite"), v1_before); // read-only: not migrated
+
+    // Two pending tasks in a; b is a copy of a in which the first is done.
+    std::int64_t first = 0;
+    {
+        ResultStore a = ResultStore::openForWriting(dir / "a.sqlite");
+        const std::int64_t c = a.upsertCampaign("c", "c.toml", "text", "hash");
+        first = a.addTask(c, spec("one", 0.63, 1e-3));
+        a.addTask(c, spec("two", 0.64, 1e-3));
+    }
+    fs::copy_file(dir / "a.sqlite", dir / "b.sqlite");
+    {
+        ResultStore b = ResultStore::openForWriting(dir / "b.sqlite");
+        b.markRunning(first, "test", "test");
+        b.markDone(first, fakeResult(0.003, 0.0125), 1.0);
+    }
+    const std::vector<ListedTask> both = listTasks({dir / "a.sqlite", dir / "b.sqlite"});
+    ASSERT_EQ(both.size(), 2u);
+    EXPECT_EQ(both[0].hash, "hone");
+    EXPECT_EQ(both[0].status, TaskStatus::Done); // done in b outranks pending in a
+    EXPECT_EQ(both[1].status, TaskStatus::Pending);
+    EXPECT_EQ(listTasks({dir / "a.sqlite", dir / "a.sqlite"}).size(), 2u);
+    EXPECT_EQ(listTasks({dir / "a.sqlite"})[0].status, TaskStatus::Pending);
 }
