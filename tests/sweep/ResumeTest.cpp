@@ -124,11 +124,18 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
     EXPECT_TRUE(std::regex_search(log, std::regex("saved  .*: checkpointed"))) << log;
     EXPECT_TRUE(std::regex_search(log, std::regex("interrupted: [1-9][0-9]* running tasks")))
         << log;
-    const pid_t again =
-        spawnJamsweep({"resume", (dir / "resume-test.sqlite").string()}, dir / "log.txt");
+    // The first run went longest first, so the checkpointed tasks are the costly ones; resumed
+    // shortest first on one thread, they must still come before every new task.
+    const pid_t again = spawnJamsweep({"resume", (dir / "resume-test.sqlite").string(), "--order",
+                                       "shortest-first", "--threads", "1"},
+                                      dir / "log.txt");
     ASSERT_EQ(waitExit(again), 0) << slurp(dir / "log.txt");
     const std::string rerun = slurp(dir / "log.txt").substr(log.size());
-    EXPECT_NE(rerun.find("resumed from a checkpoint"), std::string::npos) << rerun;
+    const std::size_t first_done = rerun.find("\ndone ");
+    ASSERT_NE(first_done, std::string::npos) << rerun;
+    const std::string first_line =
+        rerun.substr(first_done + 1, rerun.find('\n', first_done + 1) - first_done - 1);
+    EXPECT_NE(first_line.find("resumed from a checkpoint"), std::string::npos) << rerun;
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
 }
 
