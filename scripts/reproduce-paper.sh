@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# Reproduces the paper with jamsweep (issue 6): runs, or resumes, the five campaigns
-# (campaigns/paper-linear.toml, paper-linear-seed2.toml, paper-hertz.toml, paper-hertz-seed2.toml
-# and constant-pressure.toml), then snapshots their databases into docs/results/ and writes the report
-# there.
+# Reproduces the paper with jamsweep (issue 6): runs, or resumes, the campaigns listed below
+# (campaigns/paper-linear*.toml, paper-hertz*.toml and constant-pressure.toml), then snapshots
+# their databases into docs/results/ and writes the report there.
 #
 # It takes hours on a small machine (the campaign files work out their cost); interrupt it at any
 # time and run it again: finished tasks are kept, running ones continue from their checkpoints.
@@ -24,7 +23,10 @@ while (($#)); do
 done
 scripts/build.sh
 j=build/cli/jamsweep
-campaigns=(paper-linear paper-linear-seed2 paper-hertz paper-hertz-seed2 constant-pressure)
+# The *-topup1 campaigns are `jamsweep topup` files: more seeds where one or two runs left Sigma or
+# Pi above 3% (their headers say from which results they were planned).
+campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-hertz paper-hertz-seed2
+  paper-hertz-topup1 constant-pressure)
 for c in "${campaigns[@]}"; do
   db="campaigns/$c.sqlite"
   if [[ ! -e "$db" && -e "docs/results/$c.sqlite" ]]; then
