@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "store/UtcTime.hpp"
 #include "sweep/TaskRunner.hpp"
 
 namespace jamsweep {
@@ -34,6 +35,11 @@ void Progress::clearLine() {
     if (m_live) std::fprintf(m_out, "\r\033[K");
 }
 
+void Progress::stamp() {
+    // A log (nohup, a batch job) is read hours later: every line says when it was written.
+    if (!m_live) std::fprintf(m_out, "%s ", utcNow().c_str());
+}
+
 void Progress::begin(const std::vector<TaskRow>& tasks, int threads) {
     m_tasks = &tasks;
     m_threads = threads;
@@ -43,6 +49,7 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads) {
     m_done = m_failed = m_running = m_interrupted = 0;
     m_done_cost = 0.0;
     m_start = m_last_draw = std::chrono::steady_clock::now();
+    stamp();
     std::fprintf(m_out, "jamsweep: %zu tasks to run on %d threads\n", tasks.size(), threads);
     std::fflush(m_out);
 }
@@ -51,6 +58,7 @@ void Progress::started(std::size_t i) {
     m_state[i] = 1;
     ++m_running;
     if (!m_live) {
+        stamp();
         std::fprintf(m_out, "start  %s\n", describe(i).c_str());
         std::fflush(m_out);
     }
@@ -68,6 +76,7 @@ double Progress::startFraction(std::size_t i, const TaskOutcome& o) const {
 void Progress::finished(std::size_t i, const TaskOutcome& o) {
     --m_running;
     clearLine();
+    stamp();
     switch (o.kind) {
     case TaskOutcome::Kind::Done:
         m_state[i] = 2, ++m_done;
@@ -136,6 +145,7 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
     const double elapsed = std::chrono::duration<double>(now - m_start).count();
     const double here = m_done_cost + running_here;
     const double eta = here > 0 ? elapsed * (waiting + running_left) / here : NAN;
+    stamp();
     std::fprintf(m_out, "%s[%d/%zu done, %d running, %d failed] strain%s  ETA %s%s",
                  m_live ? "\r\033[K" : "progress ", m_done, m_state.size(), m_running, m_failed,
                  strains.c_str(), formatDuration(eta).c_str(), m_live ? "" : "\n");
@@ -144,6 +154,7 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
 
 void Progress::end(double wall_s) {
     clearLine();
+    stamp();
     std::fprintf(m_out, "jamsweep: %d done, %d failed, %d interrupted in %s\n", m_done, m_failed,
                  m_interrupted, formatDuration(wall_s).c_str());
     std::fflush(m_out);

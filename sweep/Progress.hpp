@@ -33,6 +33,7 @@ private:
     // The fraction of a finished task's strain that was done before this process ran it.
     double startFraction(std::size_t index, const TaskOutcome& outcome) const;
     void clearLine();
+    void stamp(); // the UTC time before a log line (not on a terminal)
 
     std::FILE* m_out;
     bool m_live;

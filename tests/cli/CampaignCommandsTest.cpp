@@ -269,6 +269,13 @@ TEST(RunCommand, ALogGetsProgressLinesAtTheLogInterval) {
     EXPECT_NE(o.out.find("progress [0/1 done, 1 running, 0 failed] strain"), std::string::npos)
         << o.out;
     EXPECT_EQ(o.out.find('\r'), std::string::npos) << "no live-line control characters in a log";
+    // Each log line says when it was written.
+    EXPECT_TRUE(std::regex_search(
+        o.out,
+        std::regex("\n20[0-9]{2}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}Z progress \\[")))
+        << o.out;
+    EXPECT_TRUE(std::regex_search(o.out, std::regex("Z done   linear nu=0.64 Gamma=0.001")))
+        << o.out;
     const Outcome bad = sh("run " + (d / "slow.toml").string() + " --log-interval 0");
     EXPECT_EQ(bad.exit_code, 2) << bad.out;
 }

@@ -131,7 +131,7 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
                                       dir / "log.txt");
     ASSERT_EQ(waitExit(again), 0) << slurp(dir / "log.txt");
     const std::string rerun = slurp(dir / "log.txt").substr(log.size());
-    const std::size_t first_done = rerun.find("\ndone ");
+    const std::size_t first_done = rerun.find("Z done ");
     ASSERT_NE(first_done, std::string::npos) << rerun;
     const std::string first_line =
         rerun.substr(first_done + 1, rerun.find('\n', first_done + 1) - first_done - 1);
