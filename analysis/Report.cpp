@@ -112,6 +112,105 @@ std::string nuList(const ModelTable& t) {
     return numberWords(t.nus());
 }
 
+// One row of a comparison with the paper: what, our value, the paper's, and the difference.
+struct ComparisonRow {
+    std::string quantity, ours, paper, deviation;
+};
+
+std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
+    const CriticalPoint& c = a.critical;
+    std::vector<ComparisonRow> rows;
+    auto row = [&](const std::string& q, double v, double e, std::optional<double> paper,
+                   const std::string& paper_text) {
+        rows.push_back({q, pm(v, e), paper ? paper_text : std::string("not given"),
+                        paper ? sigmas(v, e, *paper) : std::string()});
+    };
+    if (c.found) {
+        rows.push_back(
+            {"ν_c",
+             pm(c.nu_c, c.nu_c_err) + " (from Σ: " +
+                 (c.from_sigma.found ? pm(c.from_sigma.nu, c.from_sigma.nu_err) : "none") +
+                 "; from Π: " + (c.from_pi.found ? pm(c.from_pi.nu, c.from_pi.nu_err) : "none") +
+                 ")",
+             "not given numerically", ""});
+        row("α (Σ ∝ Γ^α at ν_c)", c.alpha.value, c.alpha.error, a.paper.alpha, "5/7 = 0.714");
+        if (a.paper.later_alpha) {
+            // Both errors count here: the later value has one of its own.
+            const double e = std::hypot(c.alpha.error, a.paper.later_alpha_err.value_or(0.0));
+            rows.push_back({"α, against later work", pm(c.alpha.value, c.alpha.error),
+                            pm(*a.paper.later_alpha, a.paper.later_alpha_err.value_or(0.0)) + " (" +
+                                std::string(a.paper.later_alpha_source) + ")",
+                            sigmas(c.alpha.value, e, *a.paper.later_alpha) + " (combined error)"});
+        }
+        row("β (Π ∝ Γ^β at ν_c)", c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.571");
+        row("φ = 2(α − β)/(2 − β)", c.phi, c.phi_err, a.paper.phi, "1/5");
+    } else {
+        rows.push_back({"ν_c", "not found: " + c.problem, "", ""});
+    }
+    for (const FrictionFit& f : a.friction_fits) {
+        const std::string q = "φ fitted on σ/p(I), Π = " + g(f.pi_target) + ", " + g(f.i_min) +
+                              " ≤ I ≤ " + g(f.i_max) + " (" + std::to_string(f.points) + " points)";
+        if (f.found)
+            row(q, f.phi, f.phi_err, a.paper.phi, "1/5");
+        else
+            rows.push_back({q, "not fitted: " + f.problem, "", ""});
+    }
+    // The direct runs against the inversion, summed up: chi^2 of the deviations and the largest.
+    int compared = 0;
+    double chi2_nu = 0.0, chi2_f = 0.0, worst_nu = 0.0, worst_f = 0.0;
+    for (const DirectComparison& d : a.direct) {
+        if (!d.compared) continue;
+        ++compared;
+        chi2_nu += d.nu_deviation * d.nu_deviation;
+        chi2_f += d.friction_deviation * d.friction_deviation;
+        worst_nu = std::max(worst_nu, std::abs(d.nu_deviation));
+        worst_f = std::max(worst_f, std::abs(d.friction_deviation));
+    }
+    if (!a.direct.empty()) {
+        const std::string q = "direct constant-pressure runs against the inversion (" +
+                              std::to_string(compared) + " of " + std::to_string(a.direct.size()) +
+                              " comparable)";
+        rows.push_back({q,
+                        compared == 0
+                            ? std::string("none inside the inverted range")
+                            : "ν: χ² = " + fmt("%.1f", chi2_nu) + " for " +
+                                  std::to_string(compared) + ", largest " + fmt("%.1fσ", worst_nu) +
+                                  "; σ/p: χ² = " + fmt("%.1f", chi2_f) + ", largest " +
+                                  fmt("%.1fσ", worst_f),
+                        "agree (the paper's premise)", ""});
+    }
+    if (a.energy.found) {
+        std::string nus;
+        for (double nu : a.energy.fit_nus)
+            nus += (nus.empty() ? "" : ", ") + g(nu);
+        row("energy balance: ν T^{3/2} ∝ (ΣΓ)^p, ν = " + nus, a.energy.exponent,
+            a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
+    }
+    rows.push_back({"dissipation / (ΣΓ) − 1, largest over the points",
+                    a.energy.points.empty()
+                        ? std::string("no constant-volume points")
+                        : fmt("%+.2f%%", 100.0 * a.energy.identity_max_deviation) + " (largest " +
+                              fmt("%.1f", a.energy.identity_max_pull) + "σ)",
+                    "0 (steady-state identity)", ""});
+    return rows;
+}
+
+// Every model's comparison in one table, at the top of the report.
+std::string comparisonSummary(const std::vector<ModelAnalysis>& all) {
+    std::ostringstream s;
+    s << "## The paper against jamsweep\n\nEach model's fits over its window for ν_c and the "
+         "exponents (by default the slowest two decades of Γ measured; the per-model sections "
+         "give the window, its dependence and the details):\n\n| model | quantity | jamsweep | "
+         "paper | ours − paper |\n"
+         "|---|---|---|---|---|\n";
+    for (const ModelAnalysis& a : all)
+        for (const ComparisonRow& r : comparisonRows(a))
+            s << "| " << a.table.model.law << " | " << r.quantity << " | " << r.ours << " | "
+              << r.paper << " | " << r.deviation << " |\n";
+    s << "\n";
+    return s.str();
+}
+
 class ModelReport {
 public:
     ModelReport(const ModelAnalysis& a, std::string slug, std::filesystem::path dir)
@@ -479,53 +578,10 @@ std::string ModelReport::markdown(const std::vector<std::filesystem::path>& figu
     s << ". Window for ν_c and the exponents: " << g(c.gamma_lo) << " ≤ Γ ≤ " << g(c.gamma_hi)
       << ".\n\n";
     s << "| quantity | jamsweep | paper | ours − paper |\n|---|---|---|---|\n";
-    auto row = [&](const std::string& q, double v, double e, std::optional<double> paper,
-                   const std::string& paper_text) {
-        s << "| " << q << " | " << pm(v, e) << " | "
-          << (paper ? paper_text : std::string("not given")) << " | "
-          << (paper ? sigmas(v, e, *paper) : std::string()) << " |\n";
-    };
-    if (c.found) {
-        s << "| ν_c | " << pm(c.nu_c, c.nu_c_err) << " (from Σ: "
-          << (c.from_sigma.found ? pm(c.from_sigma.nu, c.from_sigma.nu_err) : "none")
-          << "; from Π: " << (c.from_pi.found ? pm(c.from_pi.nu, c.from_pi.nu_err) : "none")
-          << ") | not given numerically | |\n";
-        row("α (Σ ∝ Γ^α at ν_c)", c.alpha.value, c.alpha.error, a.paper.alpha, "5/7 = 0.714");
-        if (a.paper.later_alpha) {
-            // Both errors count here: the later value has one of its own.
-            const double e = std::hypot(c.alpha.error, a.paper.later_alpha_err.value_or(0.0));
-            s << "| α, against later work | " << pm(c.alpha.value, c.alpha.error) << " | "
-              << pm(*a.paper.later_alpha, a.paper.later_alpha_err.value_or(0.0)) << " ("
-              << a.paper.later_alpha_source << ") | "
-              << sigmas(c.alpha.value, e, *a.paper.later_alpha) << " (combined error) |\n";
-        }
-        row("β (Π ∝ Γ^β at ν_c)", c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.571");
-        row("φ = 2(α − β)/(2 − β)", c.phi, c.phi_err, a.paper.phi, "1/5");
-    } else {
-        s << "| ν_c | not found: " << c.problem << " | | |\n";
-    }
-    for (const FrictionFit& f : a.friction_fits) {
-        const std::string q = "φ fitted on σ/p(I), Π = " + g(f.pi_target) + ", " + g(f.i_min) +
-                              " ≤ I ≤ " + g(f.i_max) + " (" + std::to_string(f.points) + " points)";
-        if (f.found)
-            row(q, f.phi, f.phi_err, a.paper.phi, "1/5");
-        else
-            s << "| " << q << " | not fitted: " << f.problem << " | | |\n";
-    }
-    if (a.energy.found) {
-        std::string nus;
-        for (double nu : a.energy.fit_nus)
-            nus += (nus.empty() ? "" : ", ") + g(nu);
-        row("energy balance: ν T^{3/2} ∝ (ΣΓ)^p, ν = " + nus, a.energy.exponent,
-            a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
-    }
-    s << "| dissipation / (ΣΓ) − 1, largest over the points | ";
-    if (a.energy.points.empty())
-        s << "no constant-volume points";
-    else
-        s << fmt("%+.2f%%", 100.0 * a.energy.identity_max_deviation) << " (largest "
-          << fmt("%.1f", a.energy.identity_max_pull) << "σ)";
-    s << " | 0 (steady-state identity) | |\n\n";
+    for (const ComparisonRow& r : comparisonRows(a))
+        s << "| " << r.quantity << " | " << r.ours << " | " << r.paper << " | " << r.deviation
+          << " |\n";
+    s << "\n";
 
     if (a.windows.size() > 1) {
         s << "Window dependence: the same fits over two decades of Γ from each measured Γ (the "
@@ -655,6 +711,7 @@ ReportSummary writeReport(const ReportOptions& options) {
        << ". The paper: Hatano, Otsuki & Sasa, J. Phys. Soc. Jpn. 76, 023001 (2007). Errors are "
           "one standard error; `ours − paper` is the difference in units of our error. "
           "docs/analysis.md gives the methods.\n\n";
+    md << comparisonSummary(analyses);
     if (!probe.program)
         md << "**No figures:** " << probe.problem << ". The data and the gnuplot scripts are "
            << "written; run the scripts once gnuplot is installed.\n\n";

@@ -331,6 +331,11 @@ TEST(ReportCommand, DirectRunsGetTheirCsvAndTheFrictionFigure) {
     const std::string text((std::istreambuf_iterator<char>(md)), {});
     EXPECT_NE(text.find("Direct constant-pressure runs against the inversion"), std::string::npos)
         << text;
+    // The summary table at the top sums the direct comparison up.
+    EXPECT_TRUE(std::regex_search(
+        text, std::regex("\\| linear \\| direct constant-pressure runs against the inversion "
+                         "\\([0-2] of 2 comparable\\) \\| ")))
+        << text;
     std::ifstream gp(out / "linear-friction.gp");
     const std::string script((std::istreambuf_iterator<char>(gp)), {});
     EXPECT_NE(script.find("linear-direct.csv"), std::string::npos) << script;
@@ -451,4 +456,10 @@ TEST(ReportCommand, EveryWindowOfExactPowerLawsGivesTheSameAnswers) {
     EXPECT_NEAR(last_max, 0.1, 1e-12); // clipped to the largest Gamma measured
     const std::string md = jamsweep::test::slurp(out / "report.md");
     EXPECT_NE(md.find("| 1e-05 … 0.001 | 0.6437"), std::string::npos) << md;
+    // The summary at the top comes before the model's section and has its exponents.
+    const std::size_t summary = md.find("## The paper against jamsweep");
+    ASSERT_NE(summary, std::string::npos) << md;
+    EXPECT_LT(summary, md.find("## linear, N = 1728"));
+    EXPECT_NE(md.find("| linear | α (Σ ∝ Γ^α at ν_c) | 0.7143 ± "), std::string::npos) << md;
+    EXPECT_NE(md.find("| linear | φ = 2(α − β)/(2 − β) | 0.2000 ± "), std::string::npos) << md;
 }
