@@ -1,4 +1,4 @@
-colours = "#1f77b4 #d62728 #2ca02c"
+colours = "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #8c564b #e377c2 #17becf #7f7f7f"
 # Written by jamsweep report; rerun with: gnuplot hertz-sigma-gamma.gp
 set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
 set encoding utf8
@@ -12,8 +12,8 @@ set format x '10^{%L}'
 set format y '10^{%L}'
 set xlabel "Γ' = γ(m/k''a^{1/2})^{1/2}"
 set ylabel "Σ' = σa^{1/2}/k''"
-set xrange [2.10819e-05:4.74342e-05]
-set yrange [7.14828e-08:2.27913e-05]
+set xrange [2.10819e-05:0.0474342]
+set yrange [7.14828e-08:0.0121296]
 set key title 'ν'
-nus = "0.62 0.63 0.64"
+nus = "0.62 0.63 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
 plot for [i=1:words(nus)] 'hertz-flow-curves.csv' skip 1 using 2:(abs($1-real(word(nus,i)))<1e-9 ? $3 : NaN):4 with yerrorlines lw 1.5 pt (i%13+1) ps 0.9 lc rgb word(colours,i) title word(nus,i)

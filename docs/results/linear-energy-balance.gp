@@ -11,11 +11,11 @@ set format x '10^{%L}'
 set format y '10^{%L}'
 set xlabel 'ΣΓ'
 set ylabel 'ν (T/ka^2)^{3/2}'
-set xrange [7.92712e-17:1.8299e-12]
-set yrange [7.92712e-17:1.8299e-12]
+set xrange [7.79573e-17:0.00565877]
+set yrange [7.79573e-17:0.00565877]
 set key title 'ν'
-nus = "0.6 0.62 0.63"
-colours = "#1f77b4 #d62728 #2ca02c"
+nus = "0.6 0.62 0.63 0.635 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
+colours = "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #8c564b #e377c2 #17becf #7f7f7f #bcbd22 #000080"
 plot for [i=1:words(nus)] 'linear-energy-balance.csv' skip 1 using 3:(abs($1-real(word(nus,i)))<1e-9 ? $5 : NaN):4:6 with xyerrorbars pt (i%13+1) lc rgb word(colours,i) title word(nus,i), \
      x with lines lw 2 lc rgb 'black' title 'ν T^{3/2} = ΣΓ (Eq. 7)', \
-     5.911690057e-06*x**0.7727240004 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{0.77}'
+     0.01196341296*x**1.057443823 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.06}'

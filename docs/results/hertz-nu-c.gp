@@ -1,0 +1,13 @@
+# Written by jamsweep report; rerun with: gnuplot hertz-nu-c.gp
+set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
+set encoding utf8
+set output 'hertz-nu-c.png'
+set datafile separator ','
+set title "hertz, N = 1728, eta = 1, dt = 0.05: curvature of the flow curves, Γ 3.16228e-05 .. 0.00316228" noenhanced
+set grid lc rgb '#dddddd'
+set key outside right top spacing 1.1
+set xlabel 'ν'
+set ylabel 'd^2 ln y / d(ln Γ)^2'
+set key title ''
+set xzeroaxis lt -1
+plot 'hertz-nu-c.csv' skip 1 using 1:3:4 with yerrorlines lw 1.5 pt 7 lc rgb '#1f77b4' title 'y = Σ', '' skip 1 using 1:8:9 with yerrorlines lw 1.5 pt 5 lc rgb '#d62728' title 'y = Π'

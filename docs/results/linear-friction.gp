@@ -1,0 +1,21 @@
+# Written by jamsweep report; rerun with: gnuplot linear-friction.gp
+set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
+set encoding utf8
+set output 'linear-friction.png'
+set datafile separator ','
+set title "linear, N = 1728, eta = 1, dt = 0.05: σ/p against I at constant Π, by inversion (paper Fig. 1)" noenhanced
+set grid lc rgb '#dddddd'
+set key outside right top spacing 1.1
+set logscale xy
+set format x '10^{%L}'
+set xlabel 'I = Γ/Π^{1/2}'
+set ylabel 'σ/p'
+set xrange [0.00141421:0.860587]
+set yrange [0.0945339:0.704198]
+set key title 'Π (inversion)'
+pis = "0.00125 5.4e-05"
+colours = "#1f77b4 #d62728"
+plot for [i=1:words(pis)] 'linear-inversion.csv' skip 1 using 6:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) && strcol(3) eq 'ok' ? $8 : NaN):9 with yerrorlines lw 1.5 pt (i%13+1) lc rgb word(colours,i) title word(pis,i).' inverted', \
+     for [i=1:words(pis)] 'linear-direct.csv' skip 1 using 9:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) ? $11 : NaN):10:12 with xyerrorbars pt 5 ps 1.3 lc rgb word(colours,i) title word(pis,i).' direct', \
+     0.4038316119*x**0.2 with lines lw 3 lc rgb 'black' title 'I^{1/5}', \
+     (x>=0.001 && x<=0.1) ? 0.4792919984*x**0.2280622118 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.00125: φ = 0.228'
