@@ -8,15 +8,21 @@
 # On a fresh clone the committed snapshots in docs/results/ seed the campaigns' databases, so only
 # the tasks that were not finished run again.
 #
-# Usage: scripts/reproduce-paper.sh [--report-only] [--threads N]
+# Usage: scripts/reproduce-paper.sh [--report-only] [--threads N] [--background]
+#   --background  start every unfinished campaign at once, each as its own niced process with
+#                 --threads N (default 1) in the background (nohup; logs in campaigns/logs/), and
+#                 return; run the script again with --report-only later for the snapshots and the
+#                 report. A campaign that is already running refuses a second process (its lock).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 report_only=0
-threads=$(nproc)
+background=0
+threads=
 while (($#)); do
   case "$1" in
     --report-only) report_only=1 ;;
     --threads) threads="$2"; shift ;;
+    --background) background=1 ;;
     *) echo "reproduce-paper: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
@@ -33,7 +39,30 @@ for c in "${campaigns[@]}"; do
     echo "reproduce-paper: seeding $db from docs/results/$c.sqlite" >&2
     cp "docs/results/$c.sqlite" "$db"
   fi
+  # The log goes on from the committed one, so the snapshot's copy keeps the whole history.
+  if [[ ! -e "campaigns/logs/$c.log" && -e "docs/results/logs/$c.log" ]]; then
+    mkdir -p campaigns/logs
+    cp "docs/results/logs/$c.log" "campaigns/logs/$c.log"
+  fi
 done
+if ((background == 1)); then
+  mkdir -p campaigns/logs
+  bin="$(pwd)/campaigns/logs/jamsweep-$(git rev-parse --short HEAD 2>/dev/null || echo build)"
+  cp "$j" "$bin" # a rebuild must not replace the binary under running campaigns
+  for c in "${campaigns[@]}"; do
+    if [[ -e "campaigns/$c.sqlite" ]] &&
+      [[ "$(sqlite3 "campaigns/$c.sqlite" "SELECT count(*) FROM tasks WHERE status != 'done'")" == 0 ]]; then
+      echo "reproduce-paper: $c is finished" >&2
+      continue
+    fi
+    echo "=== $(date -u +%Y-%m-%dT%H:%M:%SZ) resume with $bin --threads ${threads:-1}" >> "campaigns/logs/$c.log"
+    (cd campaigns && nohup nice -n 15 "$bin" run "$c.toml" --threads "${threads:-1}" \
+      --order shortest-first >> "logs/$c.log" 2>&1 &)
+    echo "reproduce-paper: started $c (log campaigns/logs/$c.log)" >&2
+  done
+  exit 0
+fi
+threads=${threads:-$(nproc)}
 if ((report_only == 0)); then
   for c in "${campaigns[@]}"; do
     # Cheapest tasks first: an interrupted run still leaves a whole grid's fast end to analyse.
@@ -51,6 +80,10 @@ for c in "${campaigns[@]}"; do
   dbs+=("docs/results/$c.sqlite")
   "$j" query "docs/results/$c.sqlite" --format csv > "docs/results/$c-results.csv"
 done
+if [[ -d campaigns/logs ]] && compgen -G "campaigns/logs/*.log" >/dev/null; then
+  mkdir -p docs/results/logs
+  cp campaigns/logs/*.log docs/results/logs/
+fi
 done_count=0
 for db in "${dbs[@]}"; do
   done_count=$((done_count + $(sqlite3 "$db" "SELECT count(*) FROM task_results")))
