@@ -18,4 +18,4 @@ colours = "#1f77b4 #d62728"
 plot for [i=1:words(pis)] 'linear-inversion.csv' skip 1 using 6:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) && strcol(3) eq 'ok' ? $8 : NaN):9 with yerrorlines lw 1.5 pt (i%13+1) lc rgb word(colours,i) title word(pis,i).' inverted', \
      for [i=1:words(pis)] 'linear-direct.csv' skip 1 using 9:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) ? $11 : NaN):10:12 with xyerrorbars pt 5 ps 1.3 lc rgb word(colours,i) title word(pis,i).' direct', \
      0.4038316119*x**0.2 with lines lw 3 lc rgb 'black' title 'I^{1/5}', \
-     (x>=0.001 && x<=0.1) ? 0.4792919984*x**0.2280622118 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.00125: φ = 0.228'
+     (x>=0.001 && x<=0.1) ? 0.4529084008*x**0.2089321912 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.00125: φ = 0.209'
