@@ -143,6 +143,10 @@ void run(const TopUpArguments& a) {
     if (std::filesystem::exists(out, ec))
         throwInvalid("out: " + out.string() +
                      " exists; topup never overwrites a file (remove it or choose another)");
+    // A missing directory is bad input: say so before planning, not after.
+    const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
+    if (!std::filesystem::is_directory(dir, ec))
+        throwInvalid("out: " + dir.string() + " is not a directory");
     const std::string name = a.name.empty() ? out.stem().string() : a.name;
     if (const std::string problem = campaignNameProblem(name); !problem.empty())
         throwInvalid((a.name.empty() ? "out: the file's stem is the campaign name, which "

@@ -180,6 +180,7 @@ TEST(AnalysisCommands, BadInputGetsOneLineAndExitCode2) {
         {"topup --db " + db + " --name synthetic --out " +
              (freshDir("bad-topup") / "x.toml").string(),
          "already holds a campaign 'synthetic'"},
+        {"topup --db " + db + " --out /nonexistent-jamsweep-dir/x.toml", "is not a directory"},
         {"report --db " + db, "--out"},
     };
     for (const auto& [args, word] : cases) {
