@@ -56,8 +56,11 @@ if ((background == 1)); then
       continue
     fi
     echo "=== $(date -u +%Y-%m-%dT%H:%M:%SZ) resume with $bin --threads ${threads:-1}" >> "campaigns/logs/$c.log"
-    (cd campaigns && nohup nice -n 15 "$bin" run "$c.toml" --threads "${threads:-1}" \
-      --order shortest-first >> "logs/$c.log" 2>&1 &)
+    # Every descriptor of the background process, the subshell's included, goes to the log or to
+    # /dev/null: one left on the caller's stdout would keep `... | tail` or an ssh session open
+    # until the campaign ends.
+    (cd campaigns && exec nohup nice -n 15 "$bin" run "$c.toml" --threads "${threads:-1}" \
+      --order shortest-first) >> "campaigns/logs/$c.log" 2>&1 < /dev/null &
     echo "reproduce-paper: started $c (log campaigns/logs/$c.log)" >&2
   done
   exit 0
