@@ -3,58 +3,110 @@
 #include <cstdio>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "cli/DatabaseArgument.hpp"
+#include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "sweep/Progress.hpp"
 
 namespace jamsweep::cli {
 
+namespace {
+
+std::string etaText(double open, double remaining_cost, double done_cost, double done_wall_s,
+                    int cores) {
+    // Rate from finished tasks, in particle-steps per core-second.
+    const double rate = done_wall_s > 0 ? done_cost / done_wall_s : 0.0;
+    if (open == 0) return "-";
+    return rate > 0 ? formatDuration(remaining_cost / rate / cores) : "?";
+}
+
+std::string particleSteps(double cost) {
+    if (cost <= 0) return "0";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2e", cost);
+    return buf;
+}
+
+void printRow(const std::string& name, const CampaignStatus& s, int cores) {
+    std::printf("%-24s %8lld %8lld %8lld %8lld %14s %12s\n", name.c_str(),
+                static_cast<long long>(s.pending), static_cast<long long>(s.running),
+                static_cast<long long>(s.done), static_cast<long long>(s.failed),
+                particleSteps(s.remaining_cost).c_str(),
+                etaText(static_cast<double>(s.pending + s.running), s.remaining_cost, s.done_cost,
+                        s.done_wall_s, cores)
+                    .c_str());
+}
+
+void printFailures(ResultStore& store) {
+    // A constant-pressure task is named by its Pi (a v1 database has none).
+    const std::string point =
+        store.schemaVersion() >= 2
+            ? "CASE WHEN t.ensemble = 'constant-pressure' THEN 'Pi' ELSE 'nu' END, "
+              "CASE WHEN t.ensemble = 'constant-pressure' THEN t.pi_target ELSE t.nu END"
+            : "'nu', t.nu";
+    auto failures = store.database().prepare(
+        "SELECT t.law, " + point +
+        ", t.gamma, t.seed, t.error, t.status FROM tasks t WHERE t.error IS NOT NULL AND "
+        "t.status = 'failed' ORDER BY t.id LIMIT 10");
+    bool header = false;
+    while (failures.step()) {
+        if (!header)
+            std::printf("\nfailed tasks in %s:\n", store.path().string().c_str()), header = true;
+        std::printf("  %s %s=%.6g Gamma=%.3g seed=%lld: %s\n", failures.getText(0).c_str(),
+                    failures.getText(1).c_str(), failures.getDouble(2), failures.getDouble(3),
+                    static_cast<long long>(failures.getInt(4)), failures.getText(5).c_str());
+    }
+}
+
+} // namespace
+
 void addStatusCommand(CLI::App& app) {
-    auto target = std::make_shared<std::string>();
+    auto targets = std::make_shared<std::vector<std::string>>();
     auto db = std::make_shared<std::string>();
     auto threads = std::make_shared<int>(0);
-    CLI::App* cmd = app.add_subcommand("status", "Task counts per campaign and the ETA");
-    cmd->add_option("target", *target, "Campaign file (.toml) or database");
+    CLI::App* cmd = app.add_subcommand(
+        "status", "Task counts per campaign, the particle-steps left and the ETA");
+    cmd->add_option("targets", *targets,
+                    "Campaign files (.toml) or databases; several get a total row");
     cmd->add_option("--db", *db, "Results database");
     cmd->add_option("--threads", *threads, "Cores the ETA assumes (default: all of this machine)")
         ->check(CLI::PositiveNumber);
-    cmd->callback([target, db, threads]() {
-        const std::filesystem::path path = resolveDatabase(*target, *db);
-        ResultStore store = ResultStore::openForReading(path);
+    cmd->callback([targets, db, threads]() {
+        std::vector<std::filesystem::path> paths;
+        if (!db->empty()) paths.push_back(*db);
+        for (const std::string& t : *targets)
+            paths.push_back(resolveDatabase(t, ""));
+        if (paths.empty()) paths.push_back(resolveDatabase("", "")); // throws: names what to give
+        paths = distinctDatabases(paths);
         const int cores =
             *threads > 0 ? *threads : std::max(1u, std::thread::hardware_concurrency());
-        std::printf("%-24s %8s %8s %8s %8s %12s\n", "campaign", "pending", "running", "done",
-                    "failed", "ETA");
-        for (const CampaignStatus& s : store.status()) {
-            // Rate from this campaign's finished tasks, in particle-steps per core-second.
-            const double rate = s.done_wall_s > 0 ? s.done_cost / s.done_wall_s : 0.0;
-            const double open = static_cast<double>(s.pending + s.running);
-            const std::string eta = open == 0  ? "-"
-                                    : rate > 0 ? formatDuration(s.remaining_cost / rate / cores)
-                                               : "?";
-            std::printf("%-24s %8lld %8lld %8lld %8lld %12s\n", s.name.c_str(),
-                        static_cast<long long>(s.pending), static_cast<long long>(s.running),
-                        static_cast<long long>(s.done), static_cast<long long>(s.failed),
-                        eta.c_str());
+        // Open them all first, so a bad one is refused before anything is printed.
+        std::vector<ResultStore> stores;
+        for (const std::filesystem::path& path : paths)
+            stores.push_back(ResultStore::openForReading(path));
+        std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
+                    "failed", "left (p-steps)", "ETA");
+        CampaignStatus total;
+        int rows = 0;
+        for (ResultStore& store : stores) {
+            for (const CampaignStatus& s : store.status()) {
+                printRow(s.name, s, cores);
+                total.pending += s.pending, total.running += s.running, total.done += s.done;
+                total.failed += s.failed, total.remaining_cost += s.remaining_cost;
+                total.done_cost += s.done_cost, total.done_wall_s += s.done_wall_s;
+                ++rows;
+            }
         }
-        // A constant-pressure task is named by its Pi (a v1 database has none).
-        const std::string point =
-            store.schemaVersion() >= 2
-                ? "CASE WHEN t.ensemble = 'constant-pressure' THEN 'Pi' ELSE 'nu' END, "
-                  "CASE WHEN t.ensemble = 'constant-pressure' THEN t.pi_target ELSE t.nu END"
-                : "'nu', t.nu";
-        auto failures = store.database().prepare(
-            "SELECT t.law, " + point +
-            ", t.gamma, t.seed, t.error, t.status FROM tasks t WHERE t.error IS NOT NULL AND "
-            "t.status = 'failed' ORDER BY t.id LIMIT 10");
-        bool header = false;
-        while (failures.step()) {
-            if (!header) std::printf("\nfailed tasks:\n"), header = true;
-            std::printf("  %s %s=%.6g Gamma=%.3g seed=%lld: %s\n", failures.getText(0).c_str(),
-                        failures.getText(1).c_str(), failures.getDouble(2), failures.getDouble(3),
-                        static_cast<long long>(failures.getInt(4)), failures.getText(5).c_str());
-        }
+        if (rows > 1) printRow("total", total, cores);
+        std::printf(
+            "(left: the expected particle-steps of the pending and running tasks, counted "
+            "whole; ETA: at the finished tasks' rate on %d core%s, too long if they shared their "
+            "cores)\n",
+            cores, cores == 1 ? "" : "s");
+        for (ResultStore& store : stores)
+            printFailures(store);
     });
 }
 

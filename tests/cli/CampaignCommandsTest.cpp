@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "RunBinary.hpp"
+#include "store/ResultStore.hpp"
 
 namespace fs = std::filesystem;
 
@@ -217,6 +218,51 @@ TEST(StatusCommand, CountsByStatus) {
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_NE(o.out.find("small"), std::string::npos);
     EXPECT_NE(o.out.find("       0        0        4        0"), std::string::npos) << o.out;
+}
+
+// Several databases: a row per campaign, a total row, the particle-steps left (the cost of the
+// unfinished tasks, N strain / (Gamma dt) each), and a database named twice is counted once.
+TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
+    const fs::path d = freshDir("status-many");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "b.sqlite");
+    double left = 0;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "b.sqlite");
+        store.database().exec("UPDATE tasks SET status = 'pending' WHERE gamma < 0.03");
+        auto st = store.database().prepare(
+            "SELECT n, equilibrate_strain + production_strain, gamma, dt FROM tasks "
+            "WHERE status = 'pending'");
+        int pending = 0;
+        while (st.step()) {
+            left += st.getDouble(0) * st.getDouble(1) / (st.getDouble(2) * st.getDouble(3));
+            ++pending;
+        }
+        ASSERT_EQ(pending, 2);
+    }
+    char printed[32];
+    std::snprintf(printed, sizeof printed, "%.2e", left);
+    // As a regex: the mantissa's point and the exponent's sign are literal.
+    const std::string expected_left =
+        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const std::string a = (d / "a.sqlite").string(), b = (d / "b.sqlite").string();
+    const Outcome o = sh("status " + a + " " + b + " " + a + " --threads 1");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    const std::regex row_a("small +0 +0 +4 +0 +0 +-\n");
+    const std::regex row_b("small +2 +0 +2 +0 +" + expected_left + " +\\S+\n");
+    const std::regex total("total +2 +0 +6 +0 +" + expected_left + " +\\S+\n");
+    EXPECT_TRUE(std::regex_search(o.out, row_a)) << o.out;
+    EXPECT_TRUE(std::regex_search(o.out, row_b)) << o.out;
+    EXPECT_TRUE(std::regex_search(o.out, total)) << o.out;
+    EXPECT_EQ(lines(o.out), 5) << o.out; // header, two rows, total, the legend
+    // One database: no total row.
+    EXPECT_EQ(sh("status " + a).out.find("total"), std::string::npos);
+    // A missing one among them is refused before anything is printed (a storage error, exit code
+    // 4, as for every command that reads a database).
+    const Outcome bad = sh("status " + a + " " + (d / "missing.sqlite").string());
+    EXPECT_EQ(bad.exit_code, 4) << bad.out;
+    EXPECT_EQ(lines(bad.out), 1) << bad.out;
+    EXPECT_NE(bad.out.find("missing.sqlite"), std::string::npos) << bad.out;
 }
 
 // A constant-pressure campaign in the same database as a constant-volume one: query shows both,
