@@ -6,10 +6,13 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
+#include "store/ProcessRecord.hpp"
 #include "sweep/CampaignRun.hpp"
 #include "sweep/TaskOrder.hpp"
 #ifdef JAMSWEEP_HAVE_MPI
@@ -31,6 +34,7 @@ struct RunOptions {
     double log_interval_s = kDefaultLogIntervalS;
     bool mpi = false;
     double heartbeat_timeout_s = 120.0;
+    std::string command; // as recorded in the database's processes table
 };
 
 // Runs one campaign's open tasks: runSweep on this machine, or the MPI farm.
@@ -52,6 +56,17 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
                  const RunOptions& opt, const std::string& resume_hint,
                  const SweepFunction& sweep) {
     ResultStore store = ResultStore::openForWriting(db_path);
+    ProcessInfo info;
+    info.host = hostName();
+    info.code_version = JAMSWEEP_VERSION;
+    info.pid = static_cast<std::int64_t>(getpid());
+    info.threads = opt.threads > 0
+                       ? opt.threads
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    info.command = opt.command;
+    // Recorded from the first sweep on, so a refused or empty run writes no row; closed as failed
+    // if an error unwinds past it.
+    std::optional<ProcessRecord> process;
     const std::atomic<bool>& stop = installStopHandlers();
     // Under mpirun the ranks' output is forwarded (through a pty by Open MPI), never a terminal a
     // live line belongs on: MPI runs always write log lines.
@@ -81,6 +96,8 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
         so.code_version = JAMSWEEP_VERSION;
         so.stop = &stop;
         so.progress = &progress;
+        if (!process) process.emplace(store, info);
+        so.process = &*process;
         const SweepReport r = sweep(store, prepared.open, so);
         std::printf("sweep efficiency %.3f (busy %.1f core-s / (%d %s x %.1f s wall))\n",
                     r.efficiency(), r.busy_s, r.threads, opt.mpi ? "worker threads" : "threads",
@@ -99,9 +116,12 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
                         r.interrupted, resume_hint.c_str(),
                         opt.mpi ? "or the same mpirun/srun command (or sbatch script) again\n"
                                 : "");
+            process->finish(ProcessOutcome::Interrupted);
             return 128 + (stopSignal() ? stopSignal() : 2);
         }
     }
+    if (process)
+        process->finish(stop.load() ? ProcessOutcome::Interrupted : ProcessOutcome::Finished);
     return exit_code;
 }
 
@@ -163,8 +183,10 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     std::fprintf(stderr, "jamsweep: rank 0 of %d on %s (pid %d): coordinator\n", session.size(),
                  fo.host.c_str(), static_cast<int>(getpid()));
     FarmCoordinator farm(session.size(), fo);
+    RunOptions rank0 = opt;
+    rank0.command += " (" + std::to_string(session.size()) + " ranks)";
     const int code =
-        runTarget(opt, resume,
+        runTarget(rank0, resume,
                   [&farm](ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& so) {
                       return farm.run(store, std::move(tasks), so);
                   });
@@ -226,7 +248,11 @@ void addRunCommands(CLI::App& app, int& exit_code) {
                         "With --mpi: seconds of silence after which a worker's tasks go back to "
                         "pending (default 120)")
             ->check(CLI::PositiveNumber);
-        cmd->callback([opt, &exit_code, resume]() {
+        cmd->callback([opt, &exit_code, resume, name]() {
+            opt->command = std::string(name) + " " + opt->target +
+                           (opt->db.empty() ? "" : " --db " + opt->db) +
+                           (opt->threads > 0 ? " --threads " + std::to_string(opt->threads) : "") +
+                           " --order " + opt->order + (opt->mpi ? " --mpi" : "");
             exit_code = opt->mpi ? runUnderMpi(*opt, resume) : runTarget(*opt, resume, runSweep);
         });
     }

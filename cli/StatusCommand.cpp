@@ -1,11 +1,13 @@
 #include "cli/StatusCommand.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <thread>
 #include <vector>
 
 #include "cli/DatabaseArgument.hpp"
+#include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "sweep/Progress.hpp"
@@ -60,6 +62,38 @@ void printFailures(ResultStore& store) {
     }
 }
 
+// One line on the processes that ran a database's campaigns; their entries go into `all`.
+void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
+    const std::string db = store.path().string();
+    if (store.schemaVersion() < 3) {
+        std::printf("%s: no process record (schema version %lld; kept from version 3 on)\n",
+                    db.c_str(), static_cast<long long>(store.schemaVersion()));
+        return;
+    }
+    const std::vector<ProcessEntry> processes = listProcesses(store);
+    if (processes.empty()) {
+        std::printf("%s: no process has run it\n", db.c_str());
+        return;
+    }
+    std::vector<std::string> hosts;
+    int open = 0;
+    std::string last = processes.front().last_seen_at;
+    for (const ProcessEntry& p : processes) {
+        if (std::find(hosts.begin(), hosts.end(), p.host) == hosts.end()) hosts.push_back(p.host);
+        open += p.ended_at ? 0 : 1;
+        last = std::max(last, p.ended_at ? *p.ended_at : p.last_seen_at);
+    }
+    std::string host_list;
+    for (const std::string& h : hosts)
+        host_list += (host_list.empty() ? "" : ", ") + h;
+    std::printf("%s: %zu process%s (%d without an end: killed, or running now) on %s, %s to %s, "
+                "wall time %s\n",
+                db.c_str(), processes.size(), processes.size() == 1 ? "" : "es", open,
+                host_list.c_str(), processes.front().started_at.c_str(), last.c_str(),
+                formatDuration(wallTimeSeconds(processes)).c_str());
+    all.insert(all.end(), processes.begin(), processes.end());
+}
+
 } // namespace
 
 void addStatusCommand(CLI::App& app) {
@@ -105,6 +139,15 @@ void addStatusCommand(CLI::App& app) {
             "whole; ETA: at the finished tasks' rate on %d core%s, too long if they shared their "
             "cores)\n",
             cores, cores == 1 ? "" : "s");
+        // Wall time: the union of the processes' times (one that was killed counts to its last
+        // heartbeat), so campaigns that ran side by side count once.
+        std::vector<ProcessEntry> all;
+        for (ResultStore& store : stores)
+            printProcesses(store, all);
+        if (stores.size() > 1 && !all.empty())
+            std::printf("all: wall time %s (the processes of every database, side by side counted "
+                        "once)\n",
+                        formatDuration(wallTimeSeconds(all)).c_str());
         for (ResultStore& store : stores)
             printFailures(store);
     });

@@ -1,6 +1,8 @@
 add_library(jamsweep_store
     Database.cpp
     ProcessLock.cpp
+    ProcessLog.cpp
+    ProcessRecord.cpp
     ResultReader.cpp
     ResultStore.cpp
     RunFile.cpp

@@ -131,6 +131,24 @@ PRAGMA user_version = 2;
 )sql";
 }
 
+// Version 2 -> 3: the processes that ran the database's campaigns (store/ProcessRecord.hpp).
+constexpr const char* kMigrationV3Sql = R"sql(
+CREATE TABLE processes (
+    id INTEGER PRIMARY KEY,
+    host TEXT NOT NULL,
+    pid INTEGER NOT NULL,
+    code_version TEXT NOT NULL,
+    threads INTEGER NOT NULL,
+    command TEXT NOT NULL,
+    started_at TEXT NOT NULL,
+    last_seen_at TEXT NOT NULL,
+    ended_at TEXT,
+    outcome TEXT CHECK (outcome IN ('finished', 'interrupted', 'failed'))
+);
+UPDATE meta SET value = '3' WHERE key = 'schema_version';
+PRAGMA user_version = 3;
+)sql";
+
 // A v1 database opened read-only is not migrated: this connection-private view puts the v2
 // columns of the results view over it, with every task constant-volume.
 constexpr const char* kReadV1Sql = R"sql(
@@ -223,6 +241,7 @@ void ResultStore::checkSchema(bool may_create) {
         st.bind(1, std::string("schema_version")).bind(2, std::string("1")).run();
         st.bind(1, std::string("created_at")).bind(2, utcNow()).run();
         m_db->exec(migrationV2Sql());
+        m_db->exec(kMigrationV3Sql);
         tx.commit();
         m_schema_version = kSchemaVersion;
         return;
@@ -231,17 +250,18 @@ void ResultStore::checkSchema(bool may_create) {
         throw Error(ErrorCode::Storage, m_path.string() +
                                             ": not a jamsweep database (SQLite application_id " +
                                             std::to_string(app) + ")");
-    if (version != 1 && version != kSchemaVersion)
+    if (version < 1 || version > kSchemaVersion)
         throw Error(ErrorCode::Storage, m_path.string() + ": schema version " +
                                             std::to_string(version) +
                                             " is not supported (this jamsweep reads versions 1 "
                                             "to " +
                                             std::to_string(kSchemaVersion) + ")");
     m_schema_version = version;
-    if (version == 1 && may_create) {
-        // In place, in one transaction: a failure leaves the v1 database as it was.
+    if (version < kSchemaVersion && may_create) {
+        // In place, in one transaction: a failure leaves the old database as it was.
         sql::Transaction tx(*m_db);
-        m_db->exec(migrationV2Sql());
+        if (version < 2) m_db->exec(migrationV2Sql());
+        m_db->exec(kMigrationV3Sql);
         tx.commit();
         m_schema_version = kSchemaVersion;
     }

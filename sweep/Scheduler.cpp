@@ -117,6 +117,7 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
             if (stopRequested()) stop = true;
             drain();
             if (options.progress) options.progress->tick(strain_done);
+            if (options.process) options.process->beat();
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
         arena.execute([&] { group.wait(); });

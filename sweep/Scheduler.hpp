@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "store/ProcessRecord.hpp"
 #include "store/ResultStore.hpp"
 #include "sweep/Progress.hpp"
 #include "sweep/TaskOrder.hpp"
@@ -21,6 +22,7 @@ struct SweepOptions {
     std::string host = "unknown", code_version = "unknown";
     const std::atomic<bool>* stop = nullptr; // set from the CLI's signal handler
     Progress* progress = nullptr;
+    ProcessRecord* process = nullptr; // its heartbeat is advanced from the writer's loop
 };
 
 struct SweepReport {

@@ -39,8 +39,8 @@ ResultRecord run(double nu, double gamma, double rel, std::int64_t seed,
 ListedTask queued(double nu, double gamma, std::int64_t seed, TaskStatus status,
                   const std::string& law = "linear") {
     ListedTask t;
-    t.hash = "q" + law + std::to_string(nu) + "/" + std::to_string(gamma) + "/" +
-             std::to_string(seed);
+    t.hash =
+        "q" + law + std::to_string(nu) + "/" + std::to_string(gamma) + "/" + std::to_string(seed);
     t.law = law, t.n = 1728, t.eta = 1.0, t.dt = 0.05;
     t.nu = nu, t.gamma = gamma, t.seed = seed, t.status = status;
     return t;

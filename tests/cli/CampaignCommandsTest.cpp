@@ -239,6 +239,24 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
             ++pending;
         }
         ASSERT_EQ(pending, 2);
+        // The run that made it recorded its process; here it is given known times, and a second
+        // process that was killed (no end, its last heartbeat at 03:00) is added.
+        ASSERT_EQ(store.database().queryInt(
+                      "SELECT count(*) FROM processes WHERE outcome = 'finished' AND command LIKE "
+                      "'run %small.toml --threads 2 --order longest-first' AND threads = 2"),
+                  1);
+        store.database().exec(
+            "UPDATE processes SET started_at = '2026-12-14T01:30:00Z', last_seen_at = "
+            "'2026-12-14T02:00:00Z', ended_at = '2026-12-14T02:00:00Z';"
+            "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
+            "last_seen_at) VALUES ('elsewhere', 1, 'v', 1, 'run', '2026-12-14T02:30:00Z', "
+            "'2026-12-14T03:00:00Z')");
+    }
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "a.sqlite");
+        store.database().exec("UPDATE processes SET started_at = '2026-12-14T01:00:00Z', "
+                              "last_seen_at = '2026-12-14T02:00:00Z', ended_at = "
+                              "'2026-12-14T02:00:00Z'");
     }
     char printed[32];
     std::snprintf(printed, sizeof printed, "%.2e", left);
@@ -254,7 +272,18 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     EXPECT_TRUE(std::regex_search(o.out, row_a)) << o.out;
     EXPECT_TRUE(std::regex_search(o.out, row_b)) << o.out;
     EXPECT_TRUE(std::regex_search(o.out, total)) << o.out;
-    EXPECT_EQ(lines(o.out), 5) << o.out; // header, two rows, total, the legend
+    // Wall time: a 01:00-02:00; b 01:30-02:00 and 02:30-03:00; together 01:00-02:00, 02:30-03:00.
+    EXPECT_TRUE(std::regex_search(
+        o.out, std::regex("a\\.sqlite: 1 process \\(0 without an end[^\n]*, "
+                          "2026-12-14T01:00:00Z to 2026-12-14T02:00:00Z, wall time 1h00m\n")))
+        << o.out;
+    EXPECT_TRUE(std::regex_search(
+        o.out, std::regex("b\\.sqlite: 2 processes \\(1 without an end[^\n]*elsewhere, "
+                          "2026-12-14T01:30:00Z to 2026-12-14T03:00:00Z, wall time 1h00m\n")))
+        << o.out;
+    EXPECT_NE(o.out.find("all: wall time 1h30m"), std::string::npos) << o.out;
+    // header, two rows, total, the legend, a line per database, the union
+    EXPECT_EQ(lines(o.out), 8) << o.out;
     // One database: no total row.
     EXPECT_EQ(sh("status " + a).out.find("total"), std::string::npos);
     // A missing one among them is refused before anything is printed (a storage error, exit code

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "StoreTestFiles.hpp"
 #include "engine/Error.hpp"
 #include "store/ResultStore.hpp"
 #include "store/TaskListing.hpp"
@@ -17,20 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path freshDir(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("jamsweep-store-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string readBytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using test::readBytes;
+using test::schemaText;
 
 TaskSpec spec(const std::string& key, double nu, double gamma) {
     TaskSpec s;
@@ -191,19 +180,10 @@ std::vector<std::string> columnsOf(sql::Database& d, const std::string& table) {
     return names;
 }
 
-std::string schemaText(sql::Database& d) {
-    auto st = d.prepare("SELECT type || ' ' || name || ': ' || coalesce(sql, '') FROM "
-                        "sqlite_master ORDER BY type, name");
-    std::string out;
-    while (st.step())
-        out += st.getText(0) + "\n";
-    return out;
-}
-
 } // namespace
 
 TEST(ResultStore, RoundTripsTasksAndResultsThroughTheResultsView) {
-    const fs::path dir = freshDir("roundtrip");
+    const fs::path dir = test::freshStoreDir("roundtrip");
     const fs::path db = dir / "c.sqlite";
     {
         ResultStore store = ResultStore::openForWriting(db);
@@ -250,7 +230,7 @@ TEST(ResultStore, RoundTripsTasksAndResultsThroughTheResultsView) {
 }
 
 TEST(ResultStore, InterruptedTasksReturnToPending) {
-    const fs::path db = freshDir("interrupt") / "c.sqlite";
+    const fs::path db = test::freshStoreDir("interrupt") / "c.sqlite";
     ResultStore store = ResultStore::openForWriting(db);
     const auto c = store.upsertCampaign("one", "one.toml", "text", "hash");
     const auto t = store.addTask(c, spec("k1", 0.63, 1e-2));
@@ -266,7 +246,7 @@ TEST(ResultStore, InterruptedTasksReturnToPending) {
 }
 
 TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
-    const fs::path db = freshDir("lock") / "c.sqlite";
+    const fs::path db = test::freshStoreDir("lock") / "c.sqlite";
     ResultStore first = ResultStore::openForWriting(db);
     try {
         ResultStore second = ResultStore::openForWriting(db);
@@ -279,7 +259,7 @@ TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
 }
 
 TEST(ResultStore, ANonDatabaseFileIsRefusedAndLeftUntouched) {
-    const fs::path dir = freshDir("garbage");
+    const fs::path dir = test::freshStoreDir("garbage");
     const fs::path db = dir / "notes.sqlite";
     {
         std::ofstream out(db);
@@ -303,7 +283,7 @@ TEST(ResultStore, ANonDatabaseFileIsRefusedAndLeftUntouched) {
 }
 
 TEST(ResultStore, AnotherApplicationsOrAFutureSchemaIsRefusedAndLeftUntouched) {
-    const fs::path dir = freshDir("schema");
+    const fs::path dir = test::freshStoreDir("schema");
     const fs::path foreign = dir / "foreign.sqlite", future = dir / "future.sqlite";
     {
         sql::Database d(foreign, sql::Database::Mode::ReadWriteCreate);
@@ -332,7 +312,7 @@ TEST(ResultStore, AnotherApplicationsOrAFutureSchemaIsRefusedAndLeftUntouched) {
 }
 
 TEST(ResultStore, ReadOnlyAccessRefusesWrites) {
-    const fs::path db = freshDir("ro") / "c.sqlite";
+    const fs::path db = test::freshStoreDir("ro") / "c.sqlite";
     {
         ResultStore s = ResultStore::openForWriting(db);
         s.upsertCampaign("one", "f", "t", "h");
@@ -343,7 +323,7 @@ TEST(ResultStore, ReadOnlyAccessRefusesWrites) {
 }
 
 TEST(Transaction, RollsBackUnlessCommitted) {
-    const fs::path db = freshDir("tx") / "t.sqlite";
+    const fs::path db = test::freshStoreDir("tx") / "t.sqlite";
     sql::Database d(db, sql::Database::Mode::ReadWriteCreate);
     d.exec("CREATE TABLE x(a)");
     {
@@ -366,7 +346,7 @@ TEST(Transaction, RollsBackUnlessCommitted) {
 }
 
 TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
-    const fs::path dir = freshDir("migrate");
+    const fs::path dir = test::freshStoreDir("migrate");
     const fs::path old_db = dir / "old.sqlite", new_db = dir / "new.sqlite";
     writeV1Database(old_db);
     std::vector<std::string> v1_columns;
@@ -376,10 +356,11 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
     }
     {
         ResultStore store = ResultStore::openForWriting(old_db);
-        EXPECT_EQ(store.schemaVersion(), 2);
+        EXPECT_EQ(store.schemaVersion(), 3); // through 2 (constant pressure) to 3 (processes)
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 2);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 2);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 3);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 3);
+        EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         // every v1 column in its place, the new ones appended
         std::vector<std::string> expected = v1_columns;
         expected.insert(expected.end(), {"ensemble", "pi_target", "nu_err"});
@@ -432,7 +413,7 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
 }
 
 TEST(ResultStore, ReadsAVersion1DatabaseWithoutChangingIt) {
-    const fs::path db = freshDir("readv1") / "old.sqlite";
+    const fs::path db = test::freshStoreDir("readv1") / "old.sqlite";
     writeV1Database(db);
     const std::string before = readBytes(db);
     {
@@ -453,7 +434,7 @@ TEST(ResultStore, ReadsAVersion1DatabaseWithoutChangingIt) {
 }
 
 TEST(TaskListing, ReadsAVersion1DatabaseAndCountsATaskInTwoDatabasesOnce) {
-    const fs::path dir = freshDir("listing");
+    const fs::path dir = test::freshStoreDir("listing");
     writeV1Database(dir / "v1.sqlite");
     const std::string v1_before = readBytes(dir / "v1.sqlite");
     const std::vector<ListedTask> v1 = listTasks({dir / "v1.sqlite"});

@@ -154,6 +154,14 @@ TEST(MpiFarm, MatchesTheRunWithoutMpiBitForBit) {
     // A rerun of the finished campaign under MPI runs nothing and changes nothing.
     ASSERT_EQ(waitExit(spawnMpi(mpi)), 0) << slurp(mpi / "log.txt");
     EXPECT_EQ(count(mpi / "mpi-small.sqlite", "attempts = 1"), 8);
+    // Rank 0 recorded the job as one process, with the ranks it had (the rerun, which had nothing
+    // to do, wrote no row).
+    ResultStore store = ResultStore::openForReading(mpi / "mpi-small.sqlite");
+    EXPECT_EQ(store.database().queryInt(
+                  "SELECT count(*) FROM processes WHERE outcome = 'finished' AND threads = 1 AND "
+                  "command LIKE 'run %c.toml --threads 1 --order longest-first --mpi (3 ranks)'"),
+              1);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 1);
 }
 
 TEST(MpiFarm, ConstantPressureTasksMatchTheRunWithoutMpiBitForBit) {

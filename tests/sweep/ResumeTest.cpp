@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ProcessHelpers.hpp"
+#include "store/ProcessLog.hpp"
 #include "store/ResultStore.hpp"
 
 using namespace jamsweep;
@@ -66,6 +67,18 @@ test::TaskResults results(const fs::path& db) {
     return test::taskResults(db);
 }
 
+// The outcome of each process that ran the database, in start order ("none": it was killed).
+std::vector<std::string> processOutcomes(const fs::path& db) {
+    ResultStore store = ResultStore::openForReading(db);
+    std::vector<std::string> out;
+    for (const ProcessEntry& p : listProcesses(store)) {
+        out.push_back(p.outcome ? *p.outcome : "none");
+        EXPECT_EQ(p.outcome.has_value(), p.ended_at.has_value());
+        EXPECT_GE(p.last_seen_at, p.started_at); // ISO 8601 in UTC sorts as time does
+    }
+    return out;
+}
+
 void expectBitwiseEqual(const test::TaskResults& a, const test::TaskResults& b) {
     test::expectBitwiseEqual(a, b, 12);
 }
@@ -106,6 +119,11 @@ TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
     // a rerun of a finished campaign runs nothing
     EXPECT_EQ(runToEnd(dir), 0);
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
+    // Every process that ran tasks left its row: the three killed ones without an end (their
+    // last heartbeat stands for it), then the one that finished; the rerun that had nothing to
+    // do wrote none.
+    EXPECT_EQ(processOutcomes(dir / "resume-test.sqlite"),
+              (std::vector<std::string>{"none", "none", "none", "finished"}));
 }
 
 TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
@@ -137,6 +155,13 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
         rerun.substr(first_done + 1, rerun.find('\n', first_done + 1) - first_done - 1);
     EXPECT_NE(first_line.find("resumed from a checkpoint"), std::string::npos) << rerun;
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
+    EXPECT_EQ(processOutcomes(dir / "resume-test.sqlite"),
+              (std::vector<std::string>{"interrupted", "finished"}));
+    ResultStore store = ResultStore::openForReading(dir / "resume-test.sqlite");
+    EXPECT_EQ(store.database().queryInt(
+                  "SELECT count(*) FROM processes WHERE command LIKE 'resume %resume-test.sqlite "
+                  "--threads 1 --order shortest-first' AND threads = 1"),
+              1);
 }
 
 TEST(Resume, ASecondProcessOnTheSameDatabaseIsRefused) {
