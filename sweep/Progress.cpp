@@ -50,7 +50,8 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads) {
     m_done_cost = 0.0;
     m_start = m_last_draw = std::chrono::steady_clock::now();
     stamp();
-    std::fprintf(m_out, "jamsweep: %zu tasks to run on %d threads\n", tasks.size(), threads);
+    std::fprintf(m_out, "jamsweep: %zu task%s to run on %d thread%s\n", tasks.size(),
+                 tasks.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
     std::fflush(m_out);
 }
 
