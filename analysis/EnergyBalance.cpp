@@ -43,6 +43,9 @@ EnergyBalance energyBalance(const ModelTable& table, std::optional<double> nu_c)
         if (!(std::isfinite(e.work_err) && e.work_err > 0.0 && std::isfinite(e.haff_err) &&
               e.haff_err > 0.0))
             continue;
+        const double ratio = e.haff / e.work;
+        eb.ratio_min = x.empty() ? ratio : std::min(eb.ratio_min, ratio);
+        eb.ratio_max = x.empty() ? ratio : std::max(eb.ratio_max, ratio);
         x.push_back(std::log(e.work));
         y.push_back(std::log(e.haff));
         sx.push_back(e.work_err / e.work);

@@ -63,11 +63,31 @@ const char* colour(std::size_t i) {
 }
 
 std::string preamble(const std::string& png, const std::string& title) {
+    // The title is centred on the whole canvas, not on the plot (which the key outside on the
+    // right makes narrower than a long title: gnuplot's own title would be cut off at the left).
     return "# Written by jamsweep report; rerun with: gnuplot " + png.substr(0, png.size() - 4) +
            ".gp\nset terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'\n"
            "set encoding utf8\nset output '" +
-           png + "'\nset datafile separator ','\nset title \"" + title +
-           "\" noenhanced\nset grid lc rgb '#dddddd'\nset key outside right top spacing 1.1\n";
+           png + "'\nset datafile separator ','\nset tmargin 3\nset label 100 \"" + title +
+           "\" at screen 0.5, screen 0.97 center noenhanced\nset grid lc rgb '#dddddd'\n"
+           "set key outside right top spacing 1.1\n";
+}
+
+// Labelled tics for a log axis that spans less than about a decade and a half, where gnuplot
+// would label only the powers of ten (one or none): 1, 2, 3, 5 times each power inside it.
+std::string narrowLogTics(const char* axis, double lo, double hi) {
+    if (!(lo > 0.0) || !(hi > lo) || hi / lo > 30.0) return "";
+    std::string list;
+    for (int e = static_cast<int>(std::floor(std::log10(lo))); e <= std::ceil(std::log10(hi)); ++e)
+        for (double m : {1.0, 2.0, 3.0, 5.0}) {
+            const double v = m * std::pow(10.0, e);
+            if (v < lo || v > hi) continue;
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.6g", v);
+            list += (list.empty() ? "" : ", ") + std::string(buf);
+        }
+    if (list.empty()) return "";
+    return std::string("set format ") + axis + " '%g'\nset " + axis + "tics (" + list + ")\n";
 }
 
 struct Range {
@@ -185,6 +205,9 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
             nus += (nus.empty() ? "" : ", ") + g(nu);
         row("energy balance: ν T^{3/2} ∝ (ΣΓ)^p, ν = " + nus, a.energy.exponent,
             a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
+        rows.push_back({"energy balance: ν T^{3/2} / (ΣΓ) over the same points",
+                        fmt("%.3g", a.energy.ratio_min) + " to " + fmt("%.3g", a.energy.ratio_max),
+                        "≃ 1 (Eq. 7, up to a constant of order one)", ""});
     }
     rows.push_back({"dissipation / (ΣΓ) − 1, largest over the points",
                     a.energy.points.empty()
@@ -491,6 +514,7 @@ std::string ModelReport::frictionScript() const {
       << "set ylabel 'σ/p'\nset xrange " << x.logRange(2.0) << "\nset yrange " << y.logRange(1.5)
       << "\nset key title 'Π (inversion)'\npis = \"" << pis << "\"\ncolours = \"" << colours
       << "\"\n";
+    if (y.valid()) s << narrowLogTics("y", y.lo / 1.5, y.hi * 1.5);
     s << "plot for [i=1:words(pis)] '" << m_slug
       << "-inversion.csv' skip 1 using 6:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) && "
          "strcol(3) eq 'ok' ? $8 : NaN):9 with yerrorlines lw 1.5 pt (i%13+1) lc rgb "

@@ -31,5 +31,9 @@ TEST(EnergyBalance, RecoversAKnownExponentOnTheTwoNuNearestNuC) {
     EXPECT_NEAR(eb.exponent, 0.9, 1e-9);
     EXPECT_NEAR(eb.prefactor, 0.5, 1e-9);
     EXPECT_NEAR(eb.identity_max_deviation, 0.001, 1e-9);
+    // nu T^1.5 / (Sigma Gamma) = 0.5 (Sigma Gamma)^-0.1 with Sigma Gamma = 0.1 Gamma^1.7: largest
+    // at the smallest Gamma, only over the fitted fractions (elsewhere the ratio is far larger).
+    EXPECT_NEAR(eb.ratio_max, 0.5 * std::pow(0.1 * std::pow(1e-5, 1.7), -0.1), 1e-9);
+    EXPECT_NEAR(eb.ratio_min, 0.5 * std::pow(0.1 * std::pow(1e-2, 1.7), -0.1), 1e-9);
     EXPECT_EQ(eb.points.size(), 16u);
 }

@@ -340,6 +340,29 @@ TEST(ReportCommand, DirectRunsGetTheirCsvAndTheFrictionFigure) {
     std::ifstream gp(out / "linear-friction.gp");
     const std::string script((std::istreambuf_iterator<char>(gp)), {});
     EXPECT_NE(script.find("linear-direct.csv"), std::string::npos) << script;
+    // sigma/p spans less than a decade: its log axis gets labelled tics inside the range (gnuplot
+    // alone would label at most one power of ten).
+    std::smatch range, tics;
+    ASSERT_TRUE(
+        std::regex_search(script, range, std::regex("set yrange \\[([0-9.e+-]+):([0-9.e+-]+)\\]")))
+        << script;
+    const double lo = std::stod(range[1]), hi = std::stod(range[2]);
+    ASSERT_LT(hi / lo, 30.0) << script;
+    ASSERT_TRUE(std::regex_search(script, tics, std::regex("set ytics \\(([^)]*)\\)"))) << script;
+    std::stringstream list(tics[1].str());
+    std::string item;
+    int labelled = 0;
+    while (std::getline(list, item, ',')) {
+        const double v = std::stod(item);
+        EXPECT_GE(v, lo) << script;
+        EXPECT_LE(v, hi) << script;
+        ++labelled;
+    }
+    EXPECT_GE(labelled, 2) << script;
+    // The title is a label centred on the canvas, which a long title fits (a plot title would be
+    // centred on the plot, narrowed by the key, and cut off).
+    EXPECT_NE(script.find("at screen 0.5, screen 0.97 center"), std::string::npos) << script;
+    EXPECT_EQ(script.find("set title"), std::string::npos) << script;
 }
 
 TEST(AnalysisCommands, AConstantPressureOnlyDatabaseIsReportedNotBroken) {
