@@ -26,7 +26,7 @@ struct EnergyBalance {
     double exponent = 0.0, exponent_err = 0.0, prefactor = 0.0;
     int fit_points = 0;
     // nu T^(3/2) / (Sigma Gamma), smallest and largest over the fitted points: Eq. 7 of the paper
-    // says it is of order one (the relation holds up to a constant it does not give).
+    // writes it as about 1, a scaling estimate whose constant the paper does not give.
     double ratio_min = 0.0, ratio_max = 0.0;
     // The largest |dissipation / (Sigma Gamma) - 1| over the points, and that deviation in units of
     // its error.

@@ -207,7 +207,7 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
             a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
         rows.push_back({"energy balance: ν T^{3/2} / (ΣΓ) over the same points",
                         fmt("%.3g", a.energy.ratio_min) + " to " + fmt("%.3g", a.energy.ratio_max),
-                        "≃ 1 (Eq. 7, up to a constant of order one)", ""});
+                        "≃ 1 (Eq. 7; no constant given)", ""});
     }
     rows.push_back({"dissipation / (ΣΓ) − 1, largest over the points",
                     a.energy.points.empty()

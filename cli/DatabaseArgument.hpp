@@ -9,11 +9,14 @@
 
 namespace jamsweep::cli {
 
+inline bool isCampaignFile(const std::string& target) {
+    return target.size() > 5 && target.compare(target.size() - 5, 5, ".toml") == 0;
+}
+
 inline std::filesystem::path resolveDatabase(const std::string& target, const std::string& db) {
     if (!db.empty()) return db;
     if (target.empty()) throwInvalid("give a campaign file or a database (or --db)");
-    if (target.size() > 5 && target.compare(target.size() - 5, 5, ".toml") == 0)
-        return defaultDatabasePath(loadCampaign(target));
+    if (isCampaignFile(target)) return defaultDatabasePath(loadCampaign(target));
     return target;
 }
 

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "cli/DatabaseArgument.hpp"
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ProcessRecord.hpp"
@@ -41,14 +44,29 @@ struct RunOptions {
 using SweepFunction =
     std::function<SweepReport(ResultStore&, std::vector<TaskRow>, const SweepOptions&)>;
 
+// This process's command line as it was typed (program name without its directory), for the
+// processes table; empty where /proc is not there.
+std::string commandLine() {
+    std::ifstream in("/proc/self/cmdline", std::ios::binary);
+    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string out;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i <= all.size(); ++i) {
+        if (i < all.size() && all[i] != '\0') continue;
+        std::string arg = all.substr(start, i - start);
+        start = i + 1;
+        if (arg.empty() && i == all.size()) break;
+        if (out.empty()) arg = std::filesystem::path(arg).filename().string();
+        if (arg.empty() || arg.find_first_of(" \t'\"") != std::string::npos) arg = "'" + arg + "'";
+        out += (out.empty() ? "" : " ") + arg;
+    }
+    return out;
+}
+
 std::string hostName() {
     char buf[256] = {};
     if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
     return buf;
-}
-
-bool isCampaignFile(const std::string& path) {
-    return path.size() > 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
 }
 
 // Runs the campaigns against one database; returns the process exit code.
@@ -60,9 +78,10 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
     info.host = hostName();
     info.code_version = JAMSWEEP_VERSION;
     info.pid = static_cast<std::int64_t>(getpid());
-    info.threads = opt.threads > 0
-                       ? opt.threads
-                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    // Under MPI without --threads each worker rank uses its own node's cores: 0 says so.
+    info.threads = opt.threads > 0 ? opt.threads
+                   : opt.mpi       ? 0
+                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     info.command = opt.command;
     // Recorded from the first sweep on, so a refused or empty run writes no row; closed as failed
     // if an error unwinds past it.
@@ -249,10 +268,13 @@ void addRunCommands(CLI::App& app, int& exit_code) {
                         "pending (default 120)")
             ->check(CLI::PositiveNumber);
         cmd->callback([opt, &exit_code, resume, name]() {
-            opt->command = std::string(name) + " " + opt->target +
-                           (opt->db.empty() ? "" : " --db " + opt->db) +
-                           (opt->threads > 0 ? " --threads " + std::to_string(opt->threads) : "") +
-                           " --order " + opt->order + (opt->mpi ? " --mpi" : "");
+            opt->command = commandLine();
+            if (opt->command.empty()) // no /proc: the options that decide what runs
+                opt->command =
+                    std::string(name) + " " + opt->target +
+                    (opt->db.empty() ? "" : " --db " + opt->db) +
+                    (opt->threads > 0 ? " --threads " + std::to_string(opt->threads) : "") +
+                    " --order " + opt->order + (opt->mpi ? " --mpi" : "");
             exit_code = opt->mpi ? runUnderMpi(*opt, resume) : runTarget(*opt, resume, runSweep);
         });
     }

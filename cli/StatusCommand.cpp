@@ -76,19 +76,21 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
         return;
     }
     std::vector<std::string> hosts;
-    int open = 0;
+    int open = 0, killed = 0;
     std::string last = processes.front().last_seen_at;
     for (const ProcessEntry& p : processes) {
         if (std::find(hosts.begin(), hosts.end(), p.host) == hosts.end()) hosts.push_back(p.host);
         open += p.ended_at ? 0 : 1;
+        killed += p.ended_at && !p.outcome ? 1 : 0;
         last = std::max(last, p.ended_at ? *p.ended_at : p.last_seen_at);
     }
     std::string host_list;
     for (const std::string& h : hosts)
         host_list += (host_list.empty() ? "" : ", ") + h;
-    std::printf("%s: %zu process%s (%d without an end: killed, or running now) on %s, %s to %s, "
+    std::printf("%s: %zu process%s (%d killed, %d open: running, or killed since the last run) on "
+                "%s, %s to %s, "
                 "wall time %s\n",
-                db.c_str(), processes.size(), processes.size() == 1 ? "" : "es", open,
+                db.c_str(), processes.size(), processes.size() == 1 ? "" : "es", killed, open,
                 host_list.c_str(), processes.front().started_at.c_str(), last.c_str(),
                 formatDuration(wallTimeSeconds(processes)).c_str());
     all.insert(all.end(), processes.begin(), processes.end());
@@ -103,15 +105,17 @@ void addStatusCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "status", "Task counts per campaign, the particle-steps left and the ETA");
     cmd->add_option("targets", *targets,
-                    "Campaign files (.toml) or databases; several get a total row");
-    cmd->add_option("--db", *db, "Results database");
+                    "Campaign files (.toml) or databases; more than one campaign gets a total row");
+    cmd->add_option("--db", *db, "Results database of the campaign files given");
     cmd->add_option("--threads", *threads, "Cores the ETA assumes (default: all of this machine)")
         ->check(CLI::PositiveNumber);
     cmd->callback([targets, db, threads]() {
+        // --db is the database of the campaign files given (as for query); databases named
+        // directly are read as well.
         std::vector<std::filesystem::path> paths;
         if (!db->empty()) paths.push_back(*db);
         for (const std::string& t : *targets)
-            paths.push_back(resolveDatabase(t, ""));
+            if (db->empty() || !isCampaignFile(t)) paths.push_back(resolveDatabase(t, ""));
         if (paths.empty()) paths.push_back(resolveDatabase("", "")); // throws: names what to give
         paths = distinctDatabases(paths);
         const int cores =
@@ -142,12 +146,17 @@ void addStatusCommand(CLI::App& app) {
         // Wall time: the union of the processes' times (one that was killed counts to its last
         // heartbeat), so campaigns that ran side by side count once.
         std::vector<ProcessEntry> all;
-        for (ResultStore& store : stores)
+        std::size_t recorded = 0;
+        for (ResultStore& store : stores) {
+            const std::size_t before = all.size();
             printProcesses(store, all);
-        if (stores.size() > 1 && !all.empty())
-            std::printf("all: wall time %s (the processes of every database, side by side counted "
-                        "once)\n",
-                        formatDuration(wallTimeSeconds(all)).c_str());
+            recorded += all.size() > before ? 1 : 0;
+        }
+        if (recorded > 1)
+            std::printf(
+                "all: wall time %s (the processes recorded in %zu of the %zu databases, side "
+                "by side counted once)\n",
+                formatDuration(wallTimeSeconds(all)).c_str(), recorded, stores.size());
         for (ResultStore& store : stores)
             printFailures(store);
     });

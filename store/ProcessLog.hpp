@@ -16,7 +16,9 @@ struct ProcessEntry {
     std::int64_t pid = 0;
     int threads = 0;
     std::string started_at, last_seen_at;
-    std::optional<std::string> ended_at, outcome; // none: killed (or still running)
+    // ended_at without an outcome: killed (closed by the next process, at its last heartbeat);
+    // neither: running now, or killed since the last process.
+    std::optional<std::string> ended_at, outcome;
 };
 
 // In start order. Empty for a database older than schema 3, which has no such table.

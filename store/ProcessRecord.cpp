@@ -19,6 +19,9 @@ std::string_view processOutcomeName(ProcessOutcome o) {
 ProcessRecord::ProcessRecord(ResultStore& store, const ProcessInfo& info, double heartbeat_s)
     : m_store(store), m_heartbeat_s(heartbeat_s), m_last_beat(std::chrono::steady_clock::now()) {
     if (store.schemaVersion() < 3) return;
+    // A row still open was left by a process that was killed: this one holds the database's lock,
+    // so none other is running. Its last heartbeat becomes its end; its outcome stays NULL.
+    store.database().exec("UPDATE processes SET ended_at = last_seen_at WHERE ended_at IS NULL");
     const std::string now = utcNow();
     auto ins = store.database().prepare(
         "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "

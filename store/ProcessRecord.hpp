@@ -2,8 +2,9 @@
 // A run/resume process's row in the database's `processes` table (schema 3): opened when the
 // process starts, its last_seen_at advanced by beat() while it runs, closed with an outcome when
 // it ends. A process that is killed leaves its row open, and its last heartbeat is then its end
-// to within the heartbeat interval. `jamsweep status` adds the rows up into the campaign's wall
-// time.
+// to within the heartbeat interval; the next process closes it (ended_at = last_seen_at, outcome
+// NULL). `jamsweep status` adds the rows up into the campaign's wall time. Only for a store opened
+// for writing, whose process lock makes this process the only writer.
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -24,8 +25,9 @@ struct ProcessInfo {
 
 class ProcessRecord {
 public:
-    // Inserts the row. A database older than schema 3 cannot hold it: nothing is written then
-    // (the store migrates a database it opens for writing, so this is only a read-only store).
+    // Closes the rows of killed processes and inserts this one's. A database older than schema 3
+    // cannot hold it: nothing is written then (the store migrates a database it opens for
+    // writing, so that is only a read-only store).
     ProcessRecord(ResultStore& store, const ProcessInfo& info, double heartbeat_s = 60.0);
     ProcessRecord(const ProcessRecord&) = delete;
     ProcessRecord& operator=(const ProcessRecord&) = delete;

@@ -24,7 +24,7 @@ add_dependencies(cli_tests jamsweep)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(sweep_campaign_tests sweep/CampaignTest.cpp sweep/FarmMessageTest.cpp
-    sweep/ProgressTest.cpp sweep/TaskOrderTest.cpp)
+    sweep/ProgressTest.cpp sweep/SchedulerTest.cpp sweep/TaskOrderTest.cpp)
 target_link_libraries(sweep_campaign_tests PRIVATE jamsweep_sweep GTest::gtest_main)
 target_compile_definitions(sweep_campaign_tests PRIVATE
     JAMSWEEP_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns")

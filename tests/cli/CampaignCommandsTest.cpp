@@ -243,7 +243,7 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
         // process that was killed (no end, its last heartbeat at 03:00) is added.
         ASSERT_EQ(store.database().queryInt(
                       "SELECT count(*) FROM processes WHERE outcome = 'finished' AND command LIKE "
-                      "'run %small.toml --threads 2 --order longest-first' AND threads = 2"),
+                      "'jamsweep run %small.toml --threads 2' AND threads = 2"),
                   1);
         store.database().exec(
             "UPDATE processes SET started_at = '2026-12-14T01:30:00Z', last_seen_at = "
@@ -274,18 +274,27 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     EXPECT_TRUE(std::regex_search(o.out, total)) << o.out;
     // Wall time: a 01:00-02:00; b 01:30-02:00 and 02:30-03:00; together 01:00-02:00, 02:30-03:00.
     EXPECT_TRUE(std::regex_search(
-        o.out, std::regex("a\\.sqlite: 1 process \\(0 without an end[^\n]*, "
+        o.out, std::regex("a\\.sqlite: 1 process \\(0 killed, 0 open[^\n]*, "
                           "2026-12-14T01:00:00Z to 2026-12-14T02:00:00Z, wall time 1h00m\n")))
         << o.out;
     EXPECT_TRUE(std::regex_search(
-        o.out, std::regex("b\\.sqlite: 2 processes \\(1 without an end[^\n]*elsewhere, "
+        o.out, std::regex("b\\.sqlite: 2 processes \\(0 killed, 1 open[^\n]*elsewhere, "
                           "2026-12-14T01:30:00Z to 2026-12-14T03:00:00Z, wall time 1h00m\n")))
         << o.out;
-    EXPECT_NE(o.out.find("all: wall time 1h30m"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("all: wall time 1h30m (the processes recorded in 2 of the 2 databases"),
+              std::string::npos)
+        << o.out;
     // header, two rows, total, the legend, a line per database, the union
     EXPECT_EQ(lines(o.out), 8) << o.out;
-    // One database: no total row.
+    // One database: no total row. --db is the database of the campaign file given, not another
+    // one besides the file's own.
     EXPECT_EQ(sh("status " + a).out.find("total"), std::string::npos);
+    const Outcome with_db =
+        sh("status " + (smallCampaign() / "small.toml").string() + " --db " + b);
+    ASSERT_EQ(with_db.exit_code, 0) << with_db.out;
+    EXPECT_EQ(with_db.out.find("total"), std::string::npos) << with_db.out;
+    EXPECT_TRUE(std::regex_search(with_db.out, row_b)) << with_db.out;
+    EXPECT_EQ(lines(with_db.out), 4) << with_db.out; // header, the row, the legend, processes
     // A missing one among them is refused before anything is printed (a storage error, exit code
     // 4, as for every command that reads a database).
     const Outcome bad = sh("status " + a + " " + (d / "missing.sqlite").string());

@@ -4,10 +4,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "StoreTestFiles.hpp"
@@ -28,7 +30,7 @@ using test::schemaText;
 // The committed dump of a database jamsweep 73aa059 (schema 2) wrote.
 void writeV2Database(const fs::path& db) {
     const std::string dump = readBytes(fs::path(JAMSWEEP_TEST_DATA_DIR) / "v2-73aa059.sql");
-    ASSERT_FALSE(dump.empty());
+    if (dump.empty()) throw std::runtime_error("tests/store/data/v2-73aa059.sql is missing");
     sql::Database d(db, sql::Database::Mode::ReadWriteCreate);
     d.exec(dump);
 }
@@ -137,12 +139,30 @@ TEST(ProcessRecord, ARowIsOpenedAdvancedAndClosed) {
     ASSERT_EQ(rows.size(), 2u);
     ASSERT_TRUE(rows[1].outcome);
     EXPECT_EQ(*rows[1].outcome, "failed");
+    // a row left open (its process was killed) is closed by the next process, at its last
+    // heartbeat, with no outcome
+    store.database().exec("INSERT INTO processes(host, pid, code_version, threads, command, "
+                          "started_at, last_seen_at) VALUES ('h', 1, 'v', 1, 'run', "
+                          "'2026-12-14T01:00:00Z', '2026-12-14T01:07:00Z')");
+    {
+        ProcessRecord next(store, info);
+        const auto now = listProcesses(store);
+        ASSERT_EQ(now.size(), 4u);
+        const auto killed =
+            std::find_if(now.begin(), now.end(), [](const ProcessEntry& p) { return p.pid == 1; });
+        ASSERT_NE(killed, now.end());
+        ASSERT_TRUE(killed->ended_at);
+        EXPECT_EQ(*killed->ended_at, "2026-12-14T01:07:00Z");
+        EXPECT_FALSE(killed->outcome);
+        EXPECT_EQ(wallTimeSeconds({*killed}), 420.0);
+        next.finish(ProcessOutcome::Finished);
+    }
     // a heartbeat interval keeps beats from writing more often than it
     ProcessRecord slow(store, info, /*heartbeat_s=*/3600.0);
     std::this_thread::sleep_for(std::chrono::milliseconds(1100));
     slow.beat();
     const auto after = listProcesses(store);
-    EXPECT_EQ(after.at(2).last_seen_at, after.at(2).started_at);
+    EXPECT_EQ(after.back().last_seen_at, after.back().started_at);
 }
 
 TEST(ProcessLog, WallTimeIsTheUnionOfTheProcessesTimes) {

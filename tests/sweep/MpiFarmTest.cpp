@@ -159,7 +159,7 @@ TEST(MpiFarm, MatchesTheRunWithoutMpiBitForBit) {
     ResultStore store = ResultStore::openForReading(mpi / "mpi-small.sqlite");
     EXPECT_EQ(store.database().queryInt(
                   "SELECT count(*) FROM processes WHERE outcome = 'finished' AND threads = 1 AND "
-                  "command LIKE 'run %c.toml --threads 1 --order longest-first --mpi (3 ranks)'"),
+                  "command LIKE 'jamsweep run %c.toml --mpi --threads 1 (3 ranks)'"),
               1);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 1);
 }

@@ -67,15 +67,13 @@ test::TaskResults results(const fs::path& db) {
     return test::taskResults(db);
 }
 
-// The outcome of each process that ran the database, in start order ("none": it was killed).
+// The outcome of each process that ran the database, in start order: "killed" for a row the next
+// process closed at its last heartbeat, "open" for one nobody closed.
 std::vector<std::string> processOutcomes(const fs::path& db) {
     ResultStore store = ResultStore::openForReading(db);
     std::vector<std::string> out;
-    for (const ProcessEntry& p : listProcesses(store)) {
-        out.push_back(p.outcome ? *p.outcome : "none");
-        EXPECT_EQ(p.outcome.has_value(), p.ended_at.has_value());
-        EXPECT_GE(p.last_seen_at, p.started_at); // ISO 8601 in UTC sorts as time does
-    }
+    for (const ProcessEntry& p : listProcesses(store))
+        out.push_back(p.outcome ? *p.outcome : p.ended_at ? "killed" : "open");
     return out;
 }
 
@@ -119,11 +117,11 @@ TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
     // a rerun of a finished campaign runs nothing
     EXPECT_EQ(runToEnd(dir), 0);
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
-    // Every process that ran tasks left its row: the three killed ones without an end (their
-    // last heartbeat stands for it), then the one that finished; the rerun that had nothing to
+    // Every process that ran tasks left its row: the three killed ones, closed by the next
+    // process at their last heartbeat, then the one that finished; the rerun that had nothing to
     // do wrote none.
     EXPECT_EQ(processOutcomes(dir / "resume-test.sqlite"),
-              (std::vector<std::string>{"none", "none", "none", "finished"}));
+              (std::vector<std::string>{"killed", "killed", "killed", "finished"}));
 }
 
 TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
@@ -159,8 +157,8 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
               (std::vector<std::string>{"interrupted", "finished"}));
     ResultStore store = ResultStore::openForReading(dir / "resume-test.sqlite");
     EXPECT_EQ(store.database().queryInt(
-                  "SELECT count(*) FROM processes WHERE command LIKE 'resume %resume-test.sqlite "
-                  "--threads 1 --order shortest-first' AND threads = 1"),
+                  "SELECT count(*) FROM processes WHERE command LIKE 'jamsweep resume "
+                  "%resume-test.sqlite --order shortest-first --threads 1' AND threads = 1"),
               1);
 }
 

@@ -1,5 +1,5 @@
 -- A version-2 database exactly as jamsweep 73aa059 (schema 2) wrote it: one campaign, one
--- finished task (sqlite3 .dump; the header pragmas follow it). tests/store/ResultStoreTest.cpp
+-- finished task (sqlite3 .dump; the header pragmas follow it). tests/store/ProcessRecordTest.cpp
 -- migrates it.
 PRAGMA foreign_keys=OFF;
 BEGIN TRANSACTION;
