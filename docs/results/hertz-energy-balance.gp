@@ -3,7 +3,8 @@ set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
 set encoding utf8
 set output 'hertz-energy-balance.png'
 set datafile separator ','
-set title "hertz, N = 1728, eta = 1, dt = 0.05: energy balance (paper Fig. 4)" noenhanced
+set tmargin 3
+set label 100 "hertz, N = 1728, eta = 1, dt = 0.05: energy balance (paper Fig. 4)" at screen 0.5, screen 0.97 center noenhanced
 set grid lc rgb '#dddddd'
 set key outside right top spacing 1.1
 set logscale xy

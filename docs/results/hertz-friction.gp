@@ -3,7 +3,8 @@ set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
 set encoding utf8
 set output 'hertz-friction.png'
 set datafile separator ','
-set title "hertz, N = 1728, eta = 1, dt = 0.05: σ/p against I at constant Π, by inversion (paper Fig. 1)" noenhanced
+set tmargin 3
+set label 100 "hertz, N = 1728, eta = 1, dt = 0.05: σ/p against I at constant Π, by inversion (paper Fig. 1)" at screen 0.5, screen 0.97 center noenhanced
 set grid lc rgb '#dddddd'
 set key outside right top spacing 1.1
 set logscale xy
@@ -15,6 +16,8 @@ set yrange [0.0990114:0.367453]
 set key title 'Π (inversion)'
 pis = "0.0006625"
 colours = "#1f77b4"
+set format y '%g'
+set ytics (0.1, 0.2, 0.3)
 plot for [i=1:words(pis)] 'hertz-inversion.csv' skip 1 using 6:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) && strcol(3) eq 'ok' ? $8 : NaN):9 with yerrorlines lw 1.5 pt (i%13+1) lc rgb word(colours,i) title word(pis,i).' inverted', \
      0.3678344495*x**0.2 with lines lw 3 lc rgb 'black' title 'I^{1/5}', \
      (x>=0.001 && x<=0.1) ? 0.4890830003*x**0.2159853131 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.0006625: φ = 0.216'

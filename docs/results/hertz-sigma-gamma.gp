@@ -4,7 +4,8 @@ set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
 set encoding utf8
 set output 'hertz-sigma-gamma.png'
 set datafile separator ','
-set title "hertz, N = 1728, eta = 1, dt = 0.05: Σ against Γ (paper Fig. 2)" noenhanced
+set tmargin 3
+set label 100 "hertz, N = 1728, eta = 1, dt = 0.05: Σ against Γ (paper Fig. 2)" at screen 0.5, screen 0.97 center noenhanced
 set grid lc rgb '#dddddd'
 set key outside right top spacing 1.1
 set logscale xy
@@ -17,4 +18,4 @@ set yrange [7.14828e-08:0.0121296]
 set key title 'ν'
 nus = "0.62 0.63 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
 plot for [i=1:words(nus)] 'hertz-flow-curves.csv' skip 1 using 2:(abs($1-real(word(nus,i)))<1e-9 ? $3 : NaN):4 with yerrorlines lw 1.5 pt (i%13+1) ps 0.9 lc rgb word(colours,i) title word(nus,i), \
-     0.01541157366*x**(0.7626973093) with lines lw 3 lc rgb 'black' title 'Γ^{0.76} (fitted at ν_c)'
+     0.01490919215*x**(0.7594988928) with lines lw 3 lc rgb 'black' title 'Γ^{0.76} (fitted at ν_c)'

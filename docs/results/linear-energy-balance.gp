@@ -3,7 +3,8 @@ set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
 set encoding utf8
 set output 'linear-energy-balance.png'
 set datafile separator ','
-set title "linear, N = 1728, eta = 1, dt = 0.05: energy balance (paper Fig. 4)" noenhanced
+set tmargin 3
+set label 100 "linear, N = 1728, eta = 1, dt = 0.05: energy balance (paper Fig. 4)" at screen 0.5, screen 0.97 center noenhanced
 set grid lc rgb '#dddddd'
 set key outside right top spacing 1.1
 set logscale xy
@@ -18,4 +19,4 @@ nus = "0.6 0.62 0.63 0.635 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
 colours = "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #8c564b #e377c2 #17becf #7f7f7f #bcbd22 #000080"
 plot for [i=1:words(nus)] 'linear-energy-balance.csv' skip 1 using 3:(abs($1-real(word(nus,i)))<1e-9 ? $5 : NaN):4:6 with xyerrorbars pt (i%13+1) lc rgb word(colours,i) title word(nus,i), \
      x with lines lw 2 lc rgb 'black' title 'ν T^{3/2} = ΣΓ (Eq. 7)', \
-     0.01150352152*x**1.054018443 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.05}'
+     0.01172044674*x**1.057747048 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.06}'

@@ -4,7 +4,8 @@ set terminal pngcairo size 960,700 enhanced font 'DejaVu Sans,12'
 set encoding utf8
 set output 'linear-pi-gamma.png'
 set datafile separator ','
-set title "linear, N = 1728, eta = 1, dt = 0.05: Π against Γ (paper Fig. 3)" noenhanced
+set tmargin 3
+set label 100 "linear, N = 1728, eta = 1, dt = 0.05: Π against Γ (paper Fig. 3)" at screen 0.5, screen 0.97 center noenhanced
 set grid lc rgb '#dddddd'
 set key outside right top spacing 1.1
 set logscale xy
