@@ -2,7 +2,6 @@
 // The `processes` table read back (store/ProcessRecord.hpp writes it): every run/resume process
 // of a database, and the wall time they took together.
 #include <cstdint>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>

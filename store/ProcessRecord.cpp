@@ -21,6 +21,7 @@ ProcessRecord::ProcessRecord(ResultStore& store, const ProcessInfo& info, double
     if (store.schemaVersion() < 3) return;
     // A row still open was left by a process that was killed: this one holds the database's lock,
     // so none other is running. Its last heartbeat becomes its end; its outcome stays NULL.
+    sql::Transaction tx(store.database()); // both or neither
     store.database().exec("UPDATE processes SET ended_at = last_seen_at WHERE ended_at IS NULL");
     const std::string now = utcNow();
     auto ins = store.database().prepare(
@@ -30,6 +31,7 @@ ProcessRecord::ProcessRecord(ResultStore& store, const ProcessInfo& info, double
     ins.bind(4, static_cast<std::int64_t>(info.threads)).bind(5, info.command);
     ins.bind(6, now).bind(7, now).run();
     m_id = store.database().lastInsertRowid();
+    tx.commit();
     m_open = true;
 }
 
