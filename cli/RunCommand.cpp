@@ -9,6 +9,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -28,7 +29,7 @@ namespace jamsweep::cli {
 namespace {
 
 struct RunOptions {
-    std::string target; // campaign file, or database for resume
+    std::vector<std::string> targets; // campaign files, or databases for resume
     std::string db;
     int threads = 0;
     std::string order = "longest-first";
@@ -40,9 +41,18 @@ struct RunOptions {
     std::string command; // as recorded in the database's processes table
 };
 
-// Runs one campaign's open tasks: runSweep on this machine, or the MPI farm.
-using SweepFunction =
-    std::function<SweepReport(ResultStore&, std::vector<TaskRow>, const SweepOptions&)>;
+// Runs the open tasks of the databases: runSweep on this machine (all of them together), or the
+// MPI farm.
+using SweepFunction = std::function<SweepReport(std::vector<SweepSource>, const SweepOptions&)>;
+
+// One database of a run, with the campaigns that go into it.
+struct DatabaseRun {
+    std::filesystem::path path;
+    std::vector<Campaign> campaigns;
+    std::unique_ptr<ResultStore> store;
+    std::optional<ProcessRecord> process;
+    std::vector<TaskRow> open;
+};
 
 // This process's command line as it was typed (program name without its directory), for the
 // processes table; empty where /proc is not there.
@@ -63,17 +73,123 @@ std::string commandLine() {
     return out;
 }
 
+std::string joinTargets(const std::vector<std::string>& targets) {
+    std::string out;
+    for (const std::string& t : targets)
+        out += (out.empty() ? "" : " ") + t;
+    return out;
+}
+
 std::string hostName() {
     char buf[256] = {};
     if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
     return buf;
 }
 
-// Runs the campaigns against one database; returns the process exit code.
-int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::path& db_path,
-                 const RunOptions& opt, const std::string& resume_hint,
-                 const SweepFunction& sweep) {
-    ResultStore store = ResultStore::openForWriting(db_path);
+// The same file for two spellings of its path (./a.sqlite and a.sqlite, or a symlink).
+std::filesystem::path samePathKey(const std::filesystem::path& p) {
+    std::error_code ec;
+    const std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+    return ec ? std::filesystem::absolute(p) : c;
+}
+
+// The databases the targets name, each once and in the order first named: a campaign file goes
+// to --db or to the database beside it; for resume, a database brings every campaign stored in
+// it, from the text it was run with.
+std::vector<std::unique_ptr<DatabaseRun>> collectDatabases(const RunOptions& opt, bool resume) {
+    std::vector<std::unique_ptr<DatabaseRun>> runs;
+    auto runFor = [&runs](const std::filesystem::path& db) -> DatabaseRun& {
+        const std::filesystem::path key = samePathKey(db);
+        for (auto& r : runs)
+            if (samePathKey(r->path) == key) return *r;
+        runs.push_back(std::make_unique<DatabaseRun>());
+        runs.back()->path = db;
+        return *runs.back();
+    };
+    for (const std::string& target : opt.targets) {
+        if (isCampaignFile(target) || !resume) {
+            Campaign c = loadCampaign(target);
+            const std::filesystem::path db =
+                opt.db.empty() ? defaultDatabasePath(c) : std::filesystem::path(opt.db);
+            runFor(db).campaigns.push_back(std::move(c));
+            continue;
+        }
+        std::vector<Campaign> stored;
+        {
+            ResultStore store = ResultStore::openForReading(target);
+            for (const StoredCampaign& sc : store.campaigns()) {
+                Campaign c = parseCampaign(sc.text, sc.file_path.empty() ? sc.name : sc.file_path);
+                c.path = sc.file_path;
+                stored.push_back(std::move(c));
+            }
+        }
+        if (stored.empty()) throwInvalid(target + ": the database holds no campaign");
+        DatabaseRun& r = runFor(target);
+        for (Campaign& c : stored)
+            r.campaigns.push_back(std::move(c));
+    }
+    return runs;
+}
+
+std::string resumeHint(const RunOptions& opt) {
+    std::string hint = "jamsweep resume " + joinTargets(opt.targets);
+    if (!opt.db.empty()) hint += " --db " + opt.db;
+    if (opt.targets.size() > 1 && opt.threads > 0)
+        hint += " --threads " + std::to_string(opt.threads);
+    return hint;
+}
+
+// Runs the targets' campaigns, all databases' open tasks in one sweep; returns the exit code.
+int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
+    std::vector<std::unique_ptr<DatabaseRun>> dbs = collectDatabases(opt, resume);
+    // Every lock first: a database another process is running refuses the whole run before any
+    // of the others is touched.
+    for (auto& d : dbs)
+        d->store = std::make_unique<ResultStore>(ResultStore::openForWriting(d->path));
+    int exit_code = 0;
+    std::size_t open_dbs = 0;
+    for (auto& d : dbs) {
+        // Two campaigns of one database may share a task: it runs once.
+        std::set<std::int64_t> seen;
+        for (Campaign campaign : d->campaigns) {
+            if (opt.max_attempts > 0) campaign.max_attempts = opt.max_attempts;
+            if (opt.checkpoint_interval_s > 0)
+                campaign.checkpoint_interval_s = opt.checkpoint_interval_s;
+            const PreparedCampaign prepared = prepareCampaign(*d->store, campaign);
+            std::size_t added = 0;
+            for (const TaskRow& t : prepared.open)
+                if (seen.insert(t.id).second) {
+                    d->open.push_back(t);
+                    ++added;
+                }
+            std::printf(
+                "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
+                "from an interrupted process, %zu retried)%s; database %s\n",
+                campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
+                prepared.open.size(), prepared.interrupted_reset, prepared.retried,
+                added < prepared.open.size() ? ", the others shared with a campaign above" : "",
+                d->path.c_str());
+            if (prepared.unlinked > 0)
+                std::printf(
+                    "campaign %s: %zu tasks of an earlier version of the file are no longer in "
+                    "it (their results stay in the database, outside this campaign)\n",
+                    campaign.name.c_str(), prepared.unlinked);
+            if (prepared.failed > 0) exit_code = 3;
+        }
+        open_dbs += d->open.empty() ? 0 : 1;
+    }
+    if (open_dbs == 0) return exit_code;
+
+    // One checkpoint interval for the sweep: --checkpoint-interval, or the shortest any campaign
+    // with open tasks asks for.
+    double checkpoint_s = opt.checkpoint_interval_s;
+    if (checkpoint_s <= 0)
+        for (auto& d : dbs)
+            for (const Campaign& c : d->campaigns)
+                if (!d->open.empty())
+                    checkpoint_s = checkpoint_s > 0
+                                       ? std::min(checkpoint_s, c.checkpoint_interval_s)
+                                       : c.checkpoint_interval_s;
     ProcessInfo info;
     info.host = hostName();
     info.code_version = JAMSWEEP_VERSION;
@@ -83,89 +199,61 @@ int runCampaigns(const std::vector<Campaign>& campaigns, const std::filesystem::
                    : opt.mpi       ? 0
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     info.command = opt.command;
-    // Recorded from the first sweep on, so a refused or empty run writes no row; closed as failed
-    // if an error unwinds past it.
-    std::optional<ProcessRecord> process;
     const std::atomic<bool>& stop = installStopHandlers();
     // Under mpirun the ranks' output is forwarded (through a pty by Open MPI), never a terminal a
     // live line belongs on: MPI runs always write log lines.
     Progress progress(stdout, isatty(STDOUT_FILENO) != 0 && !opt.mpi, opt.log_interval_s);
-    int exit_code = 0;
-    for (Campaign campaign : campaigns) {
-        if (opt.max_attempts > 0) campaign.max_attempts = opt.max_attempts;
-        if (opt.checkpoint_interval_s > 0)
-            campaign.checkpoint_interval_s = opt.checkpoint_interval_s;
-        const PreparedCampaign prepared = prepareCampaign(store, campaign);
-        std::printf(
-            "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
-            "from an interrupted process, %zu retried); database %s\n",
-            campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
-            prepared.open.size(), prepared.interrupted_reset, prepared.retried, db_path.c_str());
-        if (prepared.unlinked > 0)
-            std::printf("campaign %s: %zu tasks of an earlier version of the file are no longer in "
-                        "it (their results stay in the database, outside this campaign)\n",
-                        campaign.name.c_str(), prepared.unlinked);
-        if (prepared.failed > 0) exit_code = 3;
-        if (prepared.open.empty()) continue;
-        SweepOptions so;
-        so.threads = opt.threads;
-        so.order = parseTaskOrder(opt.order);
-        so.checkpoint_interval_s = campaign.checkpoint_interval_s;
-        so.host = hostName();
-        so.code_version = JAMSWEEP_VERSION;
-        so.stop = &stop;
-        so.progress = &progress;
-        if (!process) process.emplace(store, info);
-        so.process = &*process;
-        const SweepReport r = sweep(store, prepared.open, so);
-        std::printf("sweep efficiency %.3f (busy %.1f core-s / (%d %s x %.1f s wall))\n",
-                    r.efficiency(), r.busy_s, r.threads, opt.mpi ? "worker threads" : "threads",
-                    r.wall_s);
-        // Busy is wall time; what the threads got of the cores shows when they are shared.
-        if (r.busy_s > 0.0)
-            std::printf("CPU share %.3f (the task threads got %.1f CPU-s of %.1f busy s)\n",
-                        r.cpuShare(), r.cpu_s, r.busy_s);
-        if (r.failed > 0) {
-            std::printf("%d tasks failed; their errors are in the database (jamsweep status %s)\n",
-                        r.failed, db_path.c_str());
-            exit_code = 3;
-        }
-        if (stop.load()) {
-            std::printf("interrupted: %d running tasks checkpointed. Resume with:\n  %s\n%s",
-                        r.interrupted, resume_hint.c_str(),
-                        opt.mpi ? "or the same mpirun/srun command (or sbatch script) again\n"
-                                : "");
-            process->finish(ProcessOutcome::Interrupted);
-            return 128 + (stopSignal() ? stopSignal() : 2);
-        }
+    std::vector<SweepSource> sources;
+    for (auto& d : dbs) {
+        if (d->open.empty()) continue;
+        // Recorded only where there is work, so a refused or empty run writes no row; closed as
+        // failed if an error unwinds past it.
+        d->process.emplace(*d->store, info);
+        SweepSource src;
+        src.store = d->store.get();
+        src.tasks = std::move(d->open);
+        if (open_dbs > 1) src.label = d->path.stem().string();
+        sources.push_back(std::move(src));
     }
-    if (process)
-        process->finish(stop.load() ? ProcessOutcome::Interrupted : ProcessOutcome::Finished);
+    SweepOptions so;
+    so.threads = opt.threads;
+    so.order = parseTaskOrder(opt.order);
+    so.checkpoint_interval_s = checkpoint_s;
+    so.host = hostName();
+    so.code_version = JAMSWEEP_VERSION;
+    so.stop = &stop;
+    so.progress = &progress;
+    so.heartbeat = [&dbs] {
+        for (auto& d : dbs)
+            if (d->process) d->process->beat();
+    };
+    const SweepReport r = sweep(std::move(sources), so);
+    std::printf("sweep efficiency %.3f (busy %.1f core-s / (%d %s x %.1f s wall))\n",
+                r.efficiency(), r.busy_s, r.threads, opt.mpi ? "worker threads" : "threads",
+                r.wall_s);
+    // Busy is wall time; what the threads got of the cores shows when they are shared.
+    if (r.busy_s > 0.0)
+        std::printf("CPU share %.3f (the task threads got %.1f CPU-s of %.1f busy s)\n",
+                    r.cpuShare(), r.cpu_s, r.busy_s);
+    if (r.failed > 0) {
+        std::string paths;
+        for (auto& d : dbs)
+            if (d->process) paths += " " + d->path.string();
+        std::printf("%d tasks failed; their errors are in the database (jamsweep status%s)\n",
+                    r.failed, paths.c_str());
+        exit_code = 3;
+    }
+    const ProcessOutcome outcome =
+        stop.load() ? ProcessOutcome::Interrupted : ProcessOutcome::Finished;
+    for (auto& d : dbs)
+        if (d->process) d->process->finish(outcome);
+    if (stop.load()) {
+        std::printf("interrupted: %d running tasks checkpointed. Resume with:\n  %s\n%s",
+                    r.interrupted, resumeHint(opt).c_str(),
+                    opt.mpi ? "or the same mpirun/srun command (or sbatch script) again\n" : "");
+        return 128 + (stopSignal() ? stopSignal() : 2);
+    }
     return exit_code;
-}
-
-// A campaign file, or for resume a database: every campaign stored in it.
-int runTarget(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
-    if (isCampaignFile(opt.target) || !resume) {
-        const Campaign c = loadCampaign(opt.target);
-        const std::filesystem::path db =
-            opt.db.empty() ? defaultDatabasePath(c) : std::filesystem::path(opt.db);
-        return runCampaigns(
-            {c}, db, opt,
-            "jamsweep resume " + opt.target + (opt.db.empty() ? "" : " --db " + opt.db), sweep);
-    }
-    // A database: resume every campaign stored in it, from the text it was run with.
-    std::vector<Campaign> campaigns;
-    {
-        ResultStore store = ResultStore::openForReading(opt.target);
-        for (const StoredCampaign& sc : store.campaigns()) {
-            Campaign c = parseCampaign(sc.text, sc.file_path.empty() ? sc.name : sc.file_path);
-            c.path = sc.file_path;
-            campaigns.push_back(std::move(c));
-        }
-    }
-    if (campaigns.empty()) throwInvalid(opt.target + ": the database holds no campaign");
-    return runCampaigns(campaigns, opt.target, opt, "jamsweep resume " + opt.target, sweep);
 }
 
 #ifdef JAMSWEEP_HAVE_MPI
@@ -204,11 +292,23 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     FarmCoordinator farm(session.size(), fo);
     RunOptions rank0 = opt;
     rank0.command += " (" + std::to_string(session.size()) + " ranks)";
-    const int code =
-        runTarget(rank0, resume,
-                  [&farm](ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& so) {
-                      return farm.run(store, std::move(tasks), so);
-                  });
+    // The farm runs one database at a time, in the order named (a cluster has cores to spare).
+    const int code = runTargets(
+        rank0, resume, [&farm, &stop](std::vector<SweepSource> sources, const SweepOptions& so) {
+            SweepReport all;
+            for (std::size_t k = 0; k < sources.size() && !stop.load(); ++k) {
+                const SweepReport r = farm.run(*sources[k].store, std::move(sources[k].tasks), so);
+                all.threads = r.threads;
+                all.done += r.done;
+                all.failed += r.failed;
+                all.interrupted += r.interrupted;
+                all.resumed += r.resumed;
+                all.wall_s += r.wall_s;
+                all.busy_s += r.busy_s;
+                all.cpu_s += r.cpu_s;
+            }
+            return all;
+        });
     farm.shutdown();
     if (!farm.lostWorkers().empty()) {
         // A worker that stopped answering may never reach MPI_Finalize; everything is recorded,
@@ -237,8 +337,11 @@ void addRunCommands(CLI::App& app, int& exit_code) {
         CLI::App* cmd = app.add_subcommand(
             name, resume ? "Continue a campaign (file) or every campaign of a database"
                          : "Run a campaign file, continuing it if it has started");
-        cmd->add_option(resume ? "target" : "file", opt->target,
-                        resume ? "Campaign file (.toml) or database" : "Campaign file (.toml)")
+        cmd->add_option(resume ? "targets" : "files", opt->targets,
+                        resume ? "Campaign files (.toml) or databases: their open tasks run "
+                                 "together, --threads at a time in all"
+                               : "Campaign files (.toml): their open tasks run together, "
+                                 "--threads at a time in all, in --order across all of them")
             ->required();
         cmd->add_option("--db", opt->db,
                         "Results database (default: <campaign name>.sqlite beside the file)");
@@ -271,11 +374,16 @@ void addRunCommands(CLI::App& app, int& exit_code) {
             opt->command = commandLine();
             if (opt->command.empty()) // no /proc: the options that decide what runs
                 opt->command =
-                    std::string(name) + " " + opt->target +
+                    std::string(name) + " " + joinTargets(opt->targets) +
                     (opt->db.empty() ? "" : " --db " + opt->db) +
                     (opt->threads > 0 ? " --threads " + std::to_string(opt->threads) : "") +
                     " --order " + opt->order + (opt->mpi ? " --mpi" : "");
-            exit_code = opt->mpi ? runUnderMpi(*opt, resume) : runTarget(*opt, resume, runSweep);
+            exit_code =
+                opt->mpi ? runUnderMpi(*opt, resume)
+                         : runTargets(*opt, resume,
+                                      [](std::vector<SweepSource> sources, const SweepOptions& so) {
+                                          return runSweep(std::move(sources), so);
+                                      });
         });
     }
 }

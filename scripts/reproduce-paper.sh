@@ -9,10 +9,13 @@
 # the tasks that were not finished run again.
 #
 # Usage: scripts/reproduce-paper.sh [--report-only] [--threads N] [--background]
-#   --background  start every unfinished campaign at once, each as its own niced process with
-#                 --threads N (default 1) in the background (nohup; logs in campaigns/logs/), and
-#                 return; run the script again with --report-only later for the snapshots and the
-#                 report. A campaign that is already running refuses a second process (its lock).
+#   --background  run the unfinished campaigns as one niced jamsweep process in the background
+#                 (nohup; log campaigns/logs/reproduce-paper.log) and return; run the script again
+#                 with --report-only later for the snapshots and the report. A campaign that is
+#                 already running refuses a second process (its lock).
+#   --threads N   tasks at once over all the campaigns (default: all cores). One process for all
+#                 of them, so that no more than N tasks are in flight: a machine that is lost
+#                 loses their partial work (on a fresh clone the checkpoints are gone).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 report_only=0
@@ -45,32 +48,43 @@ for c in "${campaigns[@]}"; do
     cp "docs/results/logs/$c.log" "campaigns/logs/$c.log"
   fi
 done
-if ((background == 1)); then
+if [[ ! -e campaigns/logs/reproduce-paper.log && -e docs/results/logs/reproduce-paper.log ]]; then
   mkdir -p campaigns/logs
-  bin="$(pwd)/campaigns/logs/jamsweep-$(git rev-parse --short HEAD 2>/dev/null || echo build)"
-  cp "$j" "$bin" # a rebuild must not replace the binary under running campaigns
-  for c in "${campaigns[@]}"; do
-    if [[ -e "campaigns/$c.sqlite" ]] &&
-      [[ "$(sqlite3 "campaigns/$c.sqlite" "SELECT count(*) FROM tasks WHERE status != 'done'")" == 0 ]]; then
-      echo "reproduce-paper: $c is finished" >&2
-      continue
-    fi
-    echo "=== $(date -u +%Y-%m-%dT%H:%M:%SZ) resume with $bin --threads ${threads:-1}" >> "campaigns/logs/$c.log"
-    # Every descriptor of the background process, the subshell's included, goes to the log or to
-    # /dev/null: one left on the caller's stdout would keep `... | tail` or an ssh session open
-    # until the campaign ends.
-    (cd campaigns && exec nohup nice -n 15 "$bin" run "$c.toml" --threads "${threads:-1}" \
-      --order shortest-first) >> "campaigns/logs/$c.log" 2>&1 < /dev/null &
-    echo "reproduce-paper: started $c (log campaigns/logs/$c.log)" >&2
-  done
-  exit 0
+  cp docs/results/logs/reproduce-paper.log campaigns/logs/reproduce-paper.log
 fi
 threads=${threads:-$(nproc)}
-if ((report_only == 0)); then
-  for c in "${campaigns[@]}"; do
-    # Cheapest tasks first: an interrupted run still leaves a whole grid's fast end to analyse.
-    "$j" run "campaigns/$c.toml" --threads "$threads" --order shortest-first
-  done
+# The campaigns with work left, in the order above: among tasks of equal cost the first named
+# starts first (paper-linear's first seeds before the top-ups' extra ones).
+open=()
+for c in "${campaigns[@]}"; do
+  if [[ -e "campaigns/$c.sqlite" ]] &&
+    [[ "$(sqlite3 "campaigns/$c.sqlite" "SELECT count(*) FROM tasks WHERE status != 'done'")" == 0 ]]; then
+    echo "reproduce-paper: $c is finished" >&2
+    continue
+  fi
+  open+=("$c.toml")
+done
+if ((background == 1)); then
+  mkdir -p campaigns/logs
+  if ((${#open[@]} == 0)); then
+    echo "reproduce-paper: every campaign is finished; --report-only writes the report" >&2
+    exit 0
+  fi
+  bin="$(pwd)/campaigns/logs/jamsweep-$(git rev-parse --short HEAD 2>/dev/null || echo build)"
+  cp "$j" "$bin" # a rebuild must not replace the binary under running campaigns
+  log=campaigns/logs/reproduce-paper.log
+  echo "=== $(date -u +%Y-%m-%dT%H:%M:%SZ) run with $bin --threads $threads: ${open[*]}" >> "$log"
+  # Every descriptor of the background process, the subshell's included, goes to the log or to
+  # /dev/null: one left on the caller's stdout would keep `... | tail` or an ssh session open
+  # until the campaigns end.
+  (cd campaigns && exec nohup nice -n 15 "$bin" run "${open[@]}" --threads "$threads" \
+    --order shortest-first) >> "$log" 2>&1 < /dev/null &
+  echo "reproduce-paper: started ${open[*]} (log $log)" >&2
+  exit 0
+fi
+if ((report_only == 0 && ${#open[@]} > 0)); then
+  # Cheapest tasks first: an interrupted run still leaves a whole grid's fast end to analyse.
+  (cd campaigns && "../$j" run "${open[@]}" --threads "$threads" --order shortest-first)
 fi
 dbs=()
 for c in "${campaigns[@]}"; do

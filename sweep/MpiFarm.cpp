@@ -300,7 +300,7 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
         if (nothing_to_hand_out && held == 0) break;
         s.outbox.progress();
         if (opt.progress) opt.progress->tick(strain_done);
-        if (opt.process) opt.process->beat();
+        if (opt.heartbeat) opt.heartbeat();
         if (!busy) pause();
     }
     s.outbox.flush(1.0);

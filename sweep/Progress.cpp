@@ -28,6 +28,7 @@ std::string Progress::describe(std::size_t i) const {
     std::snprintf(buf, sizeof buf, "%s %s=%.6g Gamma=%.3g seed=%llu",
                   std::string(lawName(c.law)).c_str(), cp ? "Pi" : "nu", cp ? c.pi_target : c.nu,
                   c.shear_rate, static_cast<unsigned long long>(c.seed));
+    if (i < m_labels.size() && !m_labels[i].empty()) return buf + (" [" + m_labels[i] + "]");
     return buf;
 }
 
@@ -40,8 +41,10 @@ void Progress::stamp() {
     if (!m_live) std::fprintf(m_out, "%s ", utcNow().c_str());
 }
 
-void Progress::begin(const std::vector<TaskRow>& tasks, int threads) {
+void Progress::begin(const std::vector<TaskRow>& tasks, int threads,
+                     std::vector<std::string> labels) {
     m_tasks = &tasks;
+    m_labels = std::move(labels);
     m_threads = threads;
     m_state.assign(tasks.size(), 0);
     m_baseline.assign(tasks.size(), -1.0);

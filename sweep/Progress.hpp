@@ -22,7 +22,10 @@ public:
     Progress(std::FILE* out, bool live, double log_interval_s = kDefaultLogIntervalS)
         : m_out(out), m_live(live), m_log_interval(log_interval_s) {}
 
-    void begin(const std::vector<TaskRow>& tasks, int threads);
+    // labels (one per task, or none): named after the task in its lines, when a sweep runs the
+    // tasks of several databases.
+    void begin(const std::vector<TaskRow>& tasks, int threads,
+               std::vector<std::string> labels = {});
     void started(std::size_t index);
     void finished(std::size_t index, const TaskOutcome& outcome);
     void tick(const std::vector<std::atomic<double>>& strain_done);
@@ -39,6 +42,7 @@ private:
     bool m_live;
     std::chrono::duration<double> m_log_interval;
     const std::vector<TaskRow>* m_tasks = nullptr;
+    std::vector<std::string> m_labels;
     std::vector<int> m_state; // 0 waiting, 1 running, 2 done, 3 failed, 4 interrupted
     // The fraction of each running task's strain done when this process first saw it run: a
     // task resumed from a checkpoint brings work done by an earlier process, which the ETA must

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include "sweep/TaskRunner.hpp"
@@ -45,16 +46,47 @@ void recordOutcome(ResultStore& store, std::int64_t task_id, const TaskOutcome& 
 }
 
 SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& options) {
+    std::vector<SweepSource> one(1);
+    one[0].store = &store;
+    one[0].tasks = std::move(tasks);
+    return runSweep(std::move(one), options);
+}
+
+SweepReport runSweep(std::vector<SweepSource> sources, const SweepOptions& options) {
     SweepReport report;
     const int threads = options.threads > 0
                             ? options.threads
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     report.threads = threads;
-    const std::filesystem::path runs = store.runsDirectory();
-    orderTasks(tasks, options.order, [&runs](const TaskRow& t) {
-        std::error_code ec; // unreadable counts as not started: the task then starts afresh
-        return std::filesystem::exists(runs / t.spec.run_file, ec);
-    });
+    // All sources' tasks in one list, in the order they start; source[k] says whose task k is.
+    std::vector<TaskRow> tasks;
+    std::vector<std::size_t> source;
+    std::vector<std::filesystem::path> runs;
+    for (std::size_t s = 0; s < sources.size(); ++s) {
+        runs.push_back(sources[s].store->runsDirectory());
+        for (TaskRow& t : sources[s].tasks) {
+            tasks.push_back(std::move(t));
+            source.push_back(s);
+        }
+    }
+    {
+        const std::vector<std::size_t> start =
+            taskStartOrder(tasks, options.order, [&](std::size_t k) {
+                std::error_code ec; // unreadable counts as not started: the task starts afresh
+                return std::filesystem::exists(runs[source[k]] / tasks[k].spec.run_file, ec);
+            });
+        std::vector<TaskRow> sorted_tasks;
+        std::vector<std::size_t> sorted_source;
+        for (std::size_t k : start) {
+            sorted_tasks.push_back(std::move(tasks[k]));
+            sorted_source.push_back(source[k]);
+        }
+        tasks = std::move(sorted_tasks);
+        source = std::move(sorted_source);
+    }
+    std::vector<std::string> labels;
+    for (std::size_t k = 0; k < tasks.size(); ++k)
+        labels.push_back(sources[source[k]].label);
     const auto t0 = std::chrono::steady_clock::now();
 
     // Workers watch this flag: set when the user asks to stop, or when recording fails.
@@ -86,7 +118,7 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
                 strain_done[i].store(done);
             };
             TaskOutcome outcome =
-                runTask(tasks[i].spec, runs / tasks[i].spec.run_file, run_options);
+                runTask(tasks[i].spec, runs[source[i]] / tasks[i].spec.run_file, run_options);
             events.push({Event::Kind::Finished, i, std::move(outcome)});
         }
         --active;
@@ -97,11 +129,12 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
             group.run(worker);
     });
 
-    if (options.progress) options.progress->begin(tasks, threads);
+    if (options.progress) options.progress->begin(tasks, threads, labels);
     auto drain = [&]() {
         Event e;
         while (events.try_pop(e)) {
             const TaskRow& task = tasks[e.index];
+            ResultStore& store = *sources[source[e.index]].store;
             if (e.kind == Event::Kind::Started) {
                 store.markRunning(task.id, options.host, options.code_version);
                 if (options.progress) options.progress->started(e.index);
@@ -117,13 +150,13 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
             if (stopRequested()) stop = true;
             drain();
             if (options.progress) options.progress->tick(strain_done);
-            if (options.process) options.process->beat();
+            if (options.heartbeat) options.heartbeat();
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
         arena.execute([&] { group.wait(); });
         drain();
     } catch (...) {
-        // The database refused a write: stop the workers (they checkpoint) before unwinding.
+        // A database refused a write: stop the workers (they checkpoint) before unwinding.
         stop = true;
         arena.execute([&] { group.wait(); });
         throw;

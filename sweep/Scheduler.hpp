@@ -1,14 +1,15 @@
 #pragma once
-// Runs a campaign's open tasks concurrently with oneTBB, in the order SweepOptions::order names
-// (longest expected first by default, so that the sweep does not end on one lone long task).
-// Workers only compute and write their own run files; the calling thread is the single writer of
-// the database and drives the progress display.
+// Runs the open tasks of one or several databases concurrently with oneTBB, in the order
+// SweepOptions::order names (longest expected first by default, so that the sweep does not end on
+// one lone long task), over all of them at once: --threads bounds the tasks in flight on the
+// machine, whatever the number of campaigns. Workers only compute and write their own run files;
+// the calling thread is the single writer of every database and drives the progress display.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
-#include "store/ProcessRecord.hpp"
 #include "store/ResultStore.hpp"
 #include "sweep/Progress.hpp"
 #include "sweep/TaskOrder.hpp"
@@ -22,7 +23,16 @@ struct SweepOptions {
     std::string host = "unknown", code_version = "unknown";
     const std::atomic<bool>* stop = nullptr; // set from the CLI's signal handler
     Progress* progress = nullptr;
-    ProcessRecord* process = nullptr; // its heartbeat is advanced from the writer's loop
+    // Called from the writer's loop while tasks run (ProcessRecord::beat, which limits its own
+    // rate): a process killed mid-sweep is then known to have run until its last beat.
+    std::function<void()> heartbeat;
+};
+
+// One database's part of a sweep: its open tasks (each once), where their results go.
+struct SweepSource {
+    ResultStore* store = nullptr;
+    std::vector<TaskRow> tasks;
+    std::string label; // named after each task in the progress lines; empty for none
 };
 
 struct SweepReport {
@@ -36,6 +46,9 @@ struct SweepReport {
     double cpuShare() const { return busy_s > 0.0 ? cpu_s / busy_s : 0.0; }
 };
 
+// The tasks of all sources are ordered together (ties keep the sources' order, then each one's
+// own), and run on options.threads workers in all.
+SweepReport runSweep(std::vector<SweepSource> sources, const SweepOptions& options);
 SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& options);
 
 struct TaskOutcome;

@@ -17,20 +17,32 @@ std::string taskOrderName(TaskOrder order) {
     return order == TaskOrder::LongestFirst ? "longest-first" : "shortest-first";
 }
 
+std::vector<std::size_t> taskStartOrder(const std::vector<TaskRow>& tasks, TaskOrder order,
+                                        const std::function<bool(std::size_t)>& started) {
+    std::vector<std::size_t> index(tasks.size());
+    std::vector<char> resumed(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+        index[i] = i;
+        resumed[i] = started && started(i) ? 1 : 0;
+    }
+    const bool longest = order == TaskOrder::LongestFirst;
+    std::stable_sort(index.begin(), index.end(), [&](std::size_t a, std::size_t b) {
+        if (resumed[a] != resumed[b]) return resumed[a] > resumed[b];
+        return longest ? tasks[a].spec.cost > tasks[b].spec.cost
+                       : tasks[a].spec.cost < tasks[b].spec.cost;
+    });
+    return index;
+}
+
 void orderTasks(std::vector<TaskRow>& tasks, TaskOrder order,
                 const std::function<bool(const TaskRow&)>& started) {
-    std::vector<std::pair<bool, TaskRow>> keyed;
-    keyed.reserve(tasks.size());
-    for (TaskRow& t : tasks)
-        keyed.emplace_back(started && started(t), std::move(t));
-    const bool longest = order == TaskOrder::LongestFirst;
-    std::stable_sort(keyed.begin(), keyed.end(), [longest](const auto& a, const auto& b) {
-        if (a.first != b.first) return a.first;
-        return longest ? a.second.spec.cost > b.second.spec.cost
-                       : a.second.spec.cost < b.second.spec.cost;
-    });
-    for (std::size_t i = 0; i < tasks.size(); ++i)
-        tasks[i] = std::move(keyed[i].second);
+    const std::vector<std::size_t> index =
+        taskStartOrder(tasks, order, [&](std::size_t i) { return started && started(tasks[i]); });
+    std::vector<TaskRow> sorted;
+    sorted.reserve(tasks.size());
+    for (std::size_t i : index)
+        sorted.push_back(std::move(tasks[i]));
+    tasks = std::move(sorted);
 }
 
 } // namespace jamsweep

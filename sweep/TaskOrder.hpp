@@ -25,5 +25,8 @@ std::string taskOrderName(TaskOrder order);
 // run file does not wait behind a whole ladder of new tasks.
 void orderTasks(std::vector<TaskRow>& tasks, TaskOrder order,
                 const std::function<bool(const TaskRow&)>& started = {});
+// The same order as a permutation: element k is the index in `tasks` of the k-th task to start.
+std::vector<std::size_t> taskStartOrder(const std::vector<TaskRow>& tasks, TaskOrder order,
+                                        const std::function<bool(std::size_t)>& started = {});
 
 } // namespace jamsweep

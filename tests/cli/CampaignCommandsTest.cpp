@@ -401,3 +401,54 @@ TEST(RunCommand, OrderStartsTheLongestOrTheShortestTasksFirst) {
     EXPECT_NE(bad.out.find("--order"), std::string::npos) << bad.out;
     EXPECT_FALSE(fs::exists(d3 / "order.sqlite"));
 }
+
+// Several campaign files in one run: their open tasks are ordered together (ties in the order the
+// files are named), each database gets its own results and one process row, and the progress
+// lines name the database; with one --db for all, a task two campaigns share runs once.
+TEST(RunCommand, SeveralCampaignFilesRunAsOneSweep) {
+    const fs::path d = freshDir("several");
+    auto write = [&](const std::string& name, const std::string& gammas) {
+        std::ofstream(d / (name + ".toml"))
+            << "[campaign]\nname = \"" << name << "\"\n[model]\nn = 256\n[run]\n"
+            << "equilibrate_strain = 0.2\nproduction_strain = 0.4\n[grid]\nnu = [0.62]\n"
+            << "gamma = [" << gammas << "]\n";
+        return (d / (name + ".toml")).string();
+    };
+    const std::string a = write("a", "1e-2, 5e-2"), b = write("b", "2e-2, 5e-2");
+    const Outcome o = sh("run " + a + " " + b + " --threads 1 --order shortest-first");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    std::vector<std::string> started;
+    const std::regex start("start  linear nu=0.62 Gamma=([0-9.e+-]+) seed=1 \\[([ab])\\]");
+    for (auto it = std::sregex_iterator(o.out.begin(), o.out.end(), start);
+         it != std::sregex_iterator(); ++it)
+        started.push_back((*it)[1].str() + " " + (*it)[2].str());
+    EXPECT_EQ(started, (std::vector<std::string>{"0.05 a", "0.05 b", "0.02 b", "0.01 a"})) << o.out;
+    for (const char* db : {"a.sqlite", "b.sqlite"}) {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / db);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 2) << db;
+        EXPECT_EQ(store.database().queryInt(
+                      "SELECT count(*) FROM processes WHERE outcome = 'finished' AND command "
+                      "LIKE '%a.toml %b.toml --threads 1%'"),
+                  1)
+            << db;
+    }
+    // Nothing left: a second run writes no process row and runs nothing.
+    const Outcome again = sh("run " + a + " " + b);
+    ASSERT_EQ(again.exit_code, 0) << again.out;
+    EXPECT_EQ(again.out.find("start "), std::string::npos) << again.out;
+
+    const Outcome shared = sh("run " + a + " " + b + " --db " + (d / "s.sqlite").string() +
+                              " --threads 1 --order shortest-first");
+    ASSERT_EQ(shared.exit_code, 0) << shared.out;
+    EXPECT_EQ(std::regex_search(shared.out, std::regex("\\[")), false)
+        << "one database: no labels\n"
+        << shared.out;
+    std::size_t starts = 0;
+    for (std::size_t p = shared.out.find("start  "); p != std::string::npos;
+         p = shared.out.find("start  ", p + 1))
+        ++starts;
+    EXPECT_EQ(starts, 3u) << shared.out;
+    EXPECT_NE(shared.out.find("shared with a campaign above"), std::string::npos) << shared.out;
+    jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "s.sqlite");
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 3);
+}

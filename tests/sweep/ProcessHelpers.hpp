@@ -90,7 +90,8 @@ inline bool waitForRunFiles(const std::filesystem::path& runs, int count,
 
 using TaskResults = std::map<std::string, std::vector<double>>;
 
-// Every numeric result column of every task, keyed by task key; the clocks are left out. Checks
+// Every numeric result column of every task, keyed by task key; the clocks and the row id (local
+// to its database) are left out. Checks
 // the database's integrity and that no task is listed twice.
 inline TaskResults taskResults(const std::filesystem::path& db) {
     ResultStore store = ResultStore::openForReading(db);
@@ -105,6 +106,7 @@ inline TaskResults taskResults(const std::filesystem::path& db) {
         for (int i = 1; i < st.columnCount(); ++i) {
             const std::string name = st.columnName(i);
             if (name == "recorded_at" || name == "particle_steps_per_s") continue; // clocks
+            if (name == "task_id") continue;
             v.push_back(st.getDouble(i));
         }
         EXPECT_TRUE(out.emplace(st.getText(0), v).second) << "duplicated row " << st.getText(0);

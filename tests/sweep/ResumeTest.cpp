@@ -90,6 +90,17 @@ const test::TaskResults& reference() {
     return ref;
 }
 
+// A one-thread run of dir/c.toml (log dir/log1.txt), returned once it has written a checkpoint and
+// so surely holds the campaign's lock; 0 if it never got there (it is killed then).
+pid_t startLockHolder(const fs::path& dir) {
+    const pid_t pid =
+        spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "1"}, dir / "log1.txt");
+    if (test::waitForRunFiles(dir / "resume-test.runs", 1)) return pid;
+    kill(pid, SIGKILL);
+    waitExit(pid);
+    return 0;
+}
+
 } // namespace
 
 TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
@@ -164,14 +175,8 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
 
 TEST(Resume, ASecondProcessOnTheSameDatabaseIsRefused) {
     const fs::path dir = makeCampaign("two");
-    const pid_t first =
-        spawnJamsweep({"run", (dir / "c.toml").string(), "--threads", "1"}, dir / "log1.txt");
-    // Once the first has written a checkpoint it surely holds the campaign's lock.
-    if (!test::waitForRunFiles(dir / "resume-test.runs", 1)) {
-        kill(first, SIGKILL);
-        waitExit(first);
-        FAIL() << slurp(dir / "log1.txt");
-    }
+    const pid_t first = startLockHolder(dir);
+    ASSERT_GT(first, 0) << slurp(dir / "log1.txt");
     const pid_t second = spawnJamsweep({"run", (dir / "c.toml").string()}, dir / "log2.txt");
     const int code = waitExit(second);
     EXPECT_NE(code, 0);
@@ -179,4 +184,70 @@ TEST(Resume, ASecondProcessOnTheSameDatabaseIsRefused) {
         << slurp(dir / "log2.txt");
     kill(first, SIGKILL);
     waitExit(first);
+}
+
+// Two campaigns with a database each, run as one sweep (`run a.toml b.toml`): stopped with
+// SIGTERM and resumed with one command over both databases, every result is bit for bit the one
+// campaign's above, and each database records both processes.
+TEST(Resume, SeveralCampaignsRunAsOneSweepAndResumeTogether) {
+    const auto& ref = reference();
+    const fs::path dir = makeCampaign("several");
+    const std::string text = slurp(dir / "c.toml");
+    auto variant = [&](const std::string& name, const std::string& nu) {
+        std::string t = std::regex_replace(text, std::regex("resume-test"), name);
+        t = std::regex_replace(t, std::regex("nu = \\[0.63, 0.65\\]"), "nu = [" + nu + "]");
+        std::ofstream(dir / (name + ".toml")) << t;
+        return (dir / (name + ".toml")).string();
+    };
+    const std::string a = variant("resume-a", "0.63"), b = variant("resume-b", "0.65");
+    const pid_t pid = spawnJamsweep({"run", a, b, "--threads", "2"}, dir / "log.txt");
+    // Longest first over both files, ties in the order named: a's slowest tasks start first.
+    const bool reached = test::waitForRunFiles(dir / "resume-a.runs", 1);
+    kill(pid, SIGTERM);
+    const int code = waitExit(pid);
+    const std::string log = slurp(dir / "log.txt");
+    ASSERT_TRUE(reached) << log;
+    EXPECT_EQ(code, 128 + SIGTERM) << log;
+    EXPECT_NE(log.find("jamsweep resume " + a + " " + b + " --threads 2"), std::string::npos)
+        << log;
+    EXPECT_NE(log.find("12 tasks to run on 2 threads"), std::string::npos) << log;
+    EXPECT_TRUE(std::regex_search(log, std::regex("start  linear nu=0.63 .* \\[resume-a\\]")))
+        << log;
+    const pid_t again = spawnJamsweep({"resume", (dir / "resume-a.sqlite").string(),
+                                       (dir / "resume-b.sqlite").string(), "--threads", "2"},
+                                      dir / "log.txt");
+    ASSERT_EQ(waitExit(again), 0) << slurp(dir / "log.txt");
+    test::TaskResults both = test::taskResults(dir / "resume-a.sqlite");
+    EXPECT_EQ(both.size(), 6u);
+    for (auto& [key, values] : test::taskResults(dir / "resume-b.sqlite"))
+        EXPECT_TRUE(both.emplace(key, values).second) << key << " is in both databases";
+    expectBitwiseEqual(both, ref);
+    for (const char* db : {"resume-a.sqlite", "resume-b.sqlite"})
+        EXPECT_EQ(processOutcomes(dir / db), (std::vector<std::string>{"interrupted", "finished"}))
+            << db;
+}
+
+// A run over several databases takes every lock before it touches any of them: one held by
+// another process refuses the whole run, and the free database gets no campaign and no task.
+TEST(Resume, ARunOverSeveralDatabasesIsRefusedWhenOneIsBusy) {
+    const fs::path dir = makeCampaign("busy");
+    const pid_t first = startLockHolder(dir);
+    ASSERT_GT(first, 0) << slurp(dir / "log1.txt");
+    std::string other =
+        std::regex_replace(slurp(dir / "c.toml"), std::regex("resume-test"), "free");
+    std::ofstream(dir / "free.toml") << other;
+    const pid_t second = spawnJamsweep(
+        {"run", (dir / "free.toml").string(), (dir / "c.toml").string()}, dir / "log2.txt");
+    const int code = waitExit(second);
+    kill(first, SIGKILL);
+    waitExit(first);
+    EXPECT_NE(code, 0);
+    EXPECT_NE(slurp(dir / "log2.txt").find("another jamsweep process"), std::string::npos)
+        << slurp(dir / "log2.txt");
+    if (fs::exists(dir / "free.sqlite")) {
+        ResultStore store = ResultStore::openForReading(dir / "free.sqlite");
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks"), 0);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM campaigns"), 0);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 0);
+    }
 }

@@ -44,7 +44,7 @@ gamma = [1e-3]
     SweepOptions options;
     options.threads = 1;
     options.stop = &stop;
-    options.process = &record;
+    options.heartbeat = [&record] { record.beat(); };
     std::thread stopper([&stop] {
         std::this_thread::sleep_for(std::chrono::milliseconds(2500));
         stop = true;
