@@ -243,8 +243,10 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
                     r.failed, paths.c_str());
         exit_code = 3;
     }
-    const ProcessOutcome outcome =
-        stop.load() ? ProcessOutcome::Interrupted : ProcessOutcome::Finished;
+    // A job that lost workers ends with their tasks left open and a non-zero exit: failed.
+    const ProcessOutcome outcome = stop.load()          ? ProcessOutcome::Interrupted
+                                   : r.lost_workers > 0 ? ProcessOutcome::Failed
+                                                        : ProcessOutcome::Finished;
     for (auto& d : dbs)
         if (d->process) d->process->finish(outcome);
     if (stop.load()) {
@@ -307,6 +309,7 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
                 all.busy_s += r.busy_s;
                 all.cpu_s += r.cpu_s;
             }
+            all.lost_workers = static_cast<int>(farm.lostWorkers().size());
             return all;
         });
     farm.shutdown();

@@ -37,6 +37,7 @@ struct SweepSource {
 
 struct SweepReport {
     int done = 0, failed = 0, interrupted = 0, resumed = 0;
+    int lost_workers = 0; // MPI ranks that stopped answering: their tasks are pending again
     int threads = 1;
     double wall_s = 0.0;
     double busy_s = 0.0; // summed task time: busy core-seconds

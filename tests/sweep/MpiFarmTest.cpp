@@ -220,6 +220,13 @@ TEST(MpiFarm, SilentWorkerIsGivenUpAndItsTasksResumeWithoutMpi) {
     // The silent worker's tasks were given back, not left running, and not run by the other.
     EXPECT_EQ(count(db, "status = 'running'"), 0);
     EXPECT_GE(count(db, "status = 'pending'"), 1);
+    // The job's process row says it did not finish its work.
+    {
+        ResultStore store = ResultStore::openForReading(db);
+        EXPECT_EQ(
+            store.database().queryInt("SELECT count(*) FROM processes WHERE outcome = 'failed'"),
+            1);
+    }
     ASSERT_EQ(runWithoutMpi(dir, "2"), 0) << slurp(dir / "log.txt");
     test::expectBitwiseEqual(test::taskResults(db), ref, 8);
 }
