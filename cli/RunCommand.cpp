@@ -106,12 +106,24 @@ std::vector<std::unique_ptr<DatabaseRun>> collectDatabases(const RunOptions& opt
         runs.back()->path = db;
         return *runs.back();
     };
+    // A database holds one text per campaign name: the same one twice is run once; two different
+    // ones (an edited file and the text stored from before, or two files of one name) would undo
+    // each other's tasks, so they are refused.
+    auto add = [](DatabaseRun& r, Campaign c, const std::string& source) {
+        for (const Campaign& known : r.campaigns) {
+            if (known.name != c.name) continue;
+            if (known.text == c.text) return;
+            throwInvalid(source + ": campaign '" + c.name + "' is also named by another target " +
+                         "for " + r.path.string() + ", with a different text; run them apart");
+        }
+        r.campaigns.push_back(std::move(c));
+    };
     for (const std::string& target : opt.targets) {
         if (isCampaignFile(target) || !resume) {
             Campaign c = loadCampaign(target);
             const std::filesystem::path db =
                 opt.db.empty() ? defaultDatabasePath(c) : std::filesystem::path(opt.db);
-            runFor(db).campaigns.push_back(std::move(c));
+            add(runFor(db), std::move(c), target);
             continue;
         }
         std::vector<Campaign> stored;
@@ -126,14 +138,16 @@ std::vector<std::unique_ptr<DatabaseRun>> collectDatabases(const RunOptions& opt
         if (stored.empty()) throwInvalid(target + ": the database holds no campaign");
         DatabaseRun& r = runFor(target);
         for (Campaign& c : stored)
-            r.campaigns.push_back(std::move(c));
+            add(r, std::move(c), target);
     }
     return runs;
 }
 
 std::string resumeHint(const RunOptions& opt) {
     std::string hint = "jamsweep resume " + joinTargets(opt.targets);
-    if (!opt.db.empty()) hint += " --db " + opt.db;
+    const bool files = std::any_of(opt.targets.begin(), opt.targets.end(), isCampaignFile);
+    if (files && !opt.db.empty()) hint += " --db " + opt.db;
+    if (opt.order != taskOrderName(TaskOrder::LongestFirst)) hint += " --order " + opt.order;
     if (opt.targets.size() > 1 && opt.threads > 0)
         hint += " --threads " + std::to_string(opt.threads);
     return hint;
@@ -142,12 +156,23 @@ std::string resumeHint(const RunOptions& opt) {
 // Runs the targets' campaigns, all databases' open tasks in one sweep; returns the exit code.
 int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     std::vector<std::unique_ptr<DatabaseRun>> dbs = collectDatabases(opt, resume);
+    // The farm matches a worker's late outcome to its task by id, which is only unique within one
+    // database.
+    if (opt.mpi && dbs.size() > 1)
+        throwInvalid("--mpi runs one database at a time, and these targets name " +
+                     std::to_string(dbs.size()) +
+                     ": give them one --db, or submit one job per database");
     // Every lock first: a database another process is running refuses the whole run before any
-    // of the others is touched.
+    // of the others is created, migrated or written.
+    std::vector<std::unique_ptr<ProcessLock>> locks;
     for (auto& d : dbs)
-        d->store = std::make_unique<ResultStore>(ResultStore::openForWriting(d->path));
+        locks.push_back(ResultStore::lockForWriting(d->path));
+    for (std::size_t k = 0; k < dbs.size(); ++k)
+        dbs[k]->store = std::make_unique<ResultStore>(
+            ResultStore::openForWriting(dbs[k]->path, std::move(locks[k])));
     int exit_code = 0;
     std::size_t open_dbs = 0;
+    double checkpoint_s = 0.0; // --checkpoint-interval is already in each campaign's value
     for (auto& d : dbs) {
         // Two campaigns of one database may share a task: it runs once.
         std::set<std::int64_t> seen;
@@ -162,6 +187,11 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
                     d->open.push_back(t);
                     ++added;
                 }
+            // The sweep checkpoints as often as the most demanding campaign with work asks.
+            if (!prepared.open.empty())
+                checkpoint_s = checkpoint_s > 0
+                                   ? std::min(checkpoint_s, campaign.checkpoint_interval_s)
+                                   : campaign.checkpoint_interval_s;
             std::printf(
                 "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
                 "from an interrupted process, %zu retried)%s; database %s\n",
@@ -180,16 +210,6 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     }
     if (open_dbs == 0) return exit_code;
 
-    // One checkpoint interval for the sweep: --checkpoint-interval, or the shortest any campaign
-    // with open tasks asks for.
-    double checkpoint_s = opt.checkpoint_interval_s;
-    if (checkpoint_s <= 0)
-        for (auto& d : dbs)
-            for (const Campaign& c : d->campaigns)
-                if (!d->open.empty())
-                    checkpoint_s = checkpoint_s > 0
-                                       ? std::min(checkpoint_s, c.checkpoint_interval_s)
-                                       : c.checkpoint_interval_s;
     ProcessInfo info;
     info.host = hostName();
     info.code_version = JAMSWEEP_VERSION;
@@ -294,7 +314,7 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     FarmCoordinator farm(session.size(), fo);
     RunOptions rank0 = opt;
     rank0.command += " (" + std::to_string(session.size()) + " ranks)";
-    // The farm runs one database at a time, in the order named (a cluster has cores to spare).
+    // runTargets allows one database under MPI.
     const int code = runTargets(
         rank0, resume, [&farm, &stop](std::vector<SweepSource> sources, const SweepOptions& so) {
             SweepReport all;

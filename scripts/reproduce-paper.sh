@@ -53,13 +53,14 @@ if [[ ! -e campaigns/logs/reproduce-paper.log && -e docs/results/logs/reproduce-
   cp docs/results/logs/reproduce-paper.log campaigns/logs/reproduce-paper.log
 fi
 threads=${threads:-$(nproc)}
-# The campaigns with work left, in the order above: among tasks of equal cost the first named
-# starts first (paper-linear's first seeds before the top-ups' extra ones).
+# Every campaign, in the order above (among tasks of equal cost the first named starts first:
+# paper-linear's first seeds before the top-ups' extra ones); a finished one adds nothing, but a
+# file extended since its last run gets its new tasks. One that another process is running holds
+# its lock, which would refuse the whole run: it is left to that process.
 open=()
 for c in "${campaigns[@]}"; do
-  if [[ -e "campaigns/$c.sqlite" ]] &&
-    [[ "$(sqlite3 "campaigns/$c.sqlite" "SELECT count(*) FROM tasks WHERE status != 'done'")" == 0 ]]; then
-    echo "reproduce-paper: $c is finished" >&2
+  if [[ -e "campaigns/$c.sqlite.lock" ]] && ! flock -n "campaigns/$c.sqlite.lock" true; then
+    echo "reproduce-paper: $c is running in another process; left to it" >&2
     continue
   fi
   open+=("$c.toml")
@@ -67,7 +68,7 @@ done
 if ((background == 1)); then
   mkdir -p campaigns/logs
   if ((${#open[@]} == 0)); then
-    echo "reproduce-paper: every campaign is finished; --report-only writes the report" >&2
+    echo "reproduce-paper: every campaign is running in another process" >&2
     exit 0
   fi
   bin="$(pwd)/campaigns/logs/jamsweep-$(git rev-parse --short HEAD 2>/dev/null || echo build)"

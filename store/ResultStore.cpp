@@ -180,9 +180,7 @@ TaskStatus parseStatus(std::string_view s) {
     throw Error(ErrorCode::Storage, "unknown task status '" + std::string(s) + "' in the database");
 }
 
-ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
-    ResultStore store;
-    store.m_path = path;
+std::unique_ptr<ProcessLock> ResultStore::lockForWriting(const std::filesystem::path& path) {
     std::error_code ec;
     const bool exists = std::filesystem::exists(path, ec);
     if (exists && !std::filesystem::is_regular_file(path, ec))
@@ -198,7 +196,20 @@ ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
         probe.checkSchema(false);
     }
     // One lock per file, whatever path or link names it.
-    store.m_lock = std::make_unique<ProcessLock>(std::filesystem::weakly_canonical(path, ec));
+    return std::make_unique<ProcessLock>(std::filesystem::weakly_canonical(path, ec));
+}
+
+ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
+    return openForWriting(path, lockForWriting(path));
+}
+
+ResultStore ResultStore::openForWriting(const std::filesystem::path& path,
+                                        std::unique_ptr<ProcessLock> lock) {
+    if (!lock)
+        throw Error(ErrorCode::Storage, path.string() + ": opened for writing without its lock");
+    ResultStore store;
+    store.m_path = path;
+    store.m_lock = std::move(lock);
     store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadWriteCreate);
     store.checkSchema(true);
     store.m_db->exec(

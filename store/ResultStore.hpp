@@ -57,6 +57,13 @@ class ResultStore {
 public:
     // Opens (creating it if missing) for writing, taking the database's process lock.
     static ResultStore openForWriting(const std::filesystem::path& path);
+    // The checks openForWriting makes before it creates anything (a regular file in an existing
+    // directory, not a foreign file), then the process lock; nothing else is written. A run over
+    // several databases takes every lock this way before it opens any of them.
+    static std::unique_ptr<ProcessLock> lockForWriting(const std::filesystem::path& path);
+    // Opens with a lock lockForWriting took for the same path.
+    static ResultStore openForWriting(const std::filesystem::path& path,
+                                      std::unique_ptr<ProcessLock> lock);
     // Opens an existing database read-only; never changes the file.
     static ResultStore openForReading(const std::filesystem::path& path);
 

@@ -449,6 +449,23 @@ TEST(RunCommand, SeveralCampaignFilesRunAsOneSweep) {
         ++starts;
     EXPECT_EQ(starts, 3u) << shared.out;
     EXPECT_NE(shared.out.find("shared with a campaign above"), std::string::npos) << shared.out;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "s.sqlite");
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 3);
+    }
+    // The same campaign twice is run once; an edited file next to the text stored from before
+    // would undo one another's tasks, and is refused with nothing written.
+    const std::string s_db = (d / "s.sqlite").string();
+    const Outcome twice = sh("run " + a + " " + a + " --db " + s_db);
+    EXPECT_EQ(twice.exit_code, 0) << twice.out;
+    EXPECT_EQ(lines(twice.out), 1) << twice.out;
+    write("a", "1e-2, 5e-2, 3e-2");
+    const Outcome edited = sh("resume " + a + " " + s_db + " --db " + s_db);
+    EXPECT_EQ(edited.exit_code, 2) << edited.out;
+    EXPECT_EQ(lines(edited.out), 1) << edited.out;
+    EXPECT_NE(edited.out.find("campaign 'a' is also named by another target"), std::string::npos)
+        << edited.out;
     jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "s.sqlite");
-    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 3);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks"), 3);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 1);
 }

@@ -252,3 +252,24 @@ TEST(MpiFarm, SigtermToMpirunCheckpointsAndTheRerunResumes) {
     EXPECT_NE(rerun.find("resumed from a checkpoint"), std::string::npos) << rerun;
     test::expectBitwiseEqual(test::taskResults(db), ref, 8);
 }
+
+// The farm matches outcomes to tasks by id, unique only within one database: several databases
+// under --mpi are refused before any is created.
+TEST(MpiFarm, SeveralDatabasesAreRefused) {
+    const fs::path dir = makeCampaign("several", kFaults);
+    std::string other =
+        std::regex_replace(slurp(dir / "c.toml"), std::regex("mpi-faults"), "other");
+    std::ofstream(dir / "other.toml") << other;
+    const pid_t job = test::spawnProcess(
+        {JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "2", JAMSWEEP_BINARY,
+         "run", (dir / "c.toml").string(), (dir / "other.toml").string(), "--mpi"},
+        dir / "log.txt");
+    const int code = waitExit(job);
+    const std::string log = slurp(dir / "log.txt");
+    EXPECT_NE(code, 0) << log;
+    EXPECT_NE(log.find("--mpi runs one database at a time, and these targets name 2"),
+              std::string::npos)
+        << log;
+    EXPECT_FALSE(fs::exists(dir / "mpi-faults.sqlite"));
+    EXPECT_FALSE(fs::exists(dir / "other.sqlite"));
+}

@@ -228,7 +228,7 @@ TEST(Resume, SeveralCampaignsRunAsOneSweepAndResumeTogether) {
 }
 
 // A run over several databases takes every lock before it touches any of them: one held by
-// another process refuses the whole run, and the free database gets no campaign and no task.
+// another process refuses the whole run, and the free database is not even created.
 TEST(Resume, ARunOverSeveralDatabasesIsRefusedWhenOneIsBusy) {
     const fs::path dir = makeCampaign("busy");
     const pid_t first = startLockHolder(dir);
@@ -244,10 +244,5 @@ TEST(Resume, ARunOverSeveralDatabasesIsRefusedWhenOneIsBusy) {
     EXPECT_NE(code, 0);
     EXPECT_NE(slurp(dir / "log2.txt").find("another jamsweep process"), std::string::npos)
         << slurp(dir / "log2.txt");
-    if (fs::exists(dir / "free.sqlite")) {
-        ResultStore store = ResultStore::openForReading(dir / "free.sqlite");
-        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks"), 0);
-        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM campaigns"), 0);
-        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 0);
-    }
+    EXPECT_FALSE(fs::exists(dir / "free.sqlite"));
 }
