@@ -10,8 +10,9 @@
 #
 # Usage: scripts/reproduce-paper.sh [--report-only] [--threads N] [--background]
 #   --background  run the unfinished campaigns as one niced jamsweep process in the background
-#                 (nohup; log campaigns/logs/reproduce-paper.log) and return; run the script again
-#                 with --report-only later for the snapshots and the report. A campaign that is
+#                 (nohup; log campaigns/logs/reproduce-paper.log), with their databases copied to
+#                 docs/results/ every 20 minutes (scripts/snapshot-results.sh), and return; run the
+#                 script again with --report-only later for the report. A campaign that is
 #                 already running refuses a second process (its lock).
 #   --threads N   tasks at once over all the campaigns (default: all cores). One process for all
 #                 of them, so that no more than N tasks are in flight: a machine that is lost
@@ -80,28 +81,26 @@ if ((background == 1)); then
   # until the campaigns end.
   (cd campaigns && exec nohup nice -n 15 "$bin" run "${open[@]}" --threads "$threads" \
     --order shortest-first) >> "$log" 2>&1 < /dev/null &
+  pid=$!
   echo "reproduce-paper: started ${open[*]} (log $log)" >&2
+  # The databases go to docs/results/ every 20 minutes while it runs (and once when it ends): a
+  # machine lost before the next --report-only still leaves them in the working tree.
+  nohup scripts/snapshot-results.sh --every 1200 --while "$pid" "${campaigns[@]}" \
+    >> campaigns/logs/snapshots.txt 2>&1 < /dev/null &
+  echo "reproduce-paper: snapshots into docs/results/ every 20 min (campaigns/logs/snapshots.txt)" >&2
   exit 0
 fi
 if ((report_only == 0 && ${#open[@]} > 0)); then
   # Cheapest tasks first: an interrupted run still leaves a whole grid's fast end to analyse.
   (cd campaigns && "../$j" run "${open[@]}" --threads "$threads" --order shortest-first)
 fi
+scripts/snapshot-results.sh "${campaigns[@]}" >&2
 dbs=()
 for c in "${campaigns[@]}"; do
-  db="campaigns/$c.sqlite"
-  [[ -e "$db" ]] || continue
-  # The backup API copies a consistent snapshot even while a campaign is writing.
-  sqlite3 "$db" ".backup 'docs/results/$c.sqlite'"
-  # A rollback-journal copy reads without -wal/-shm files beside it (a writer turns WAL back on).
-  sqlite3 "docs/results/$c.sqlite" "PRAGMA journal_mode=DELETE;" >/dev/null
+  [[ -e "docs/results/$c.sqlite" ]] || continue
   dbs+=("docs/results/$c.sqlite")
   "$j" query "docs/results/$c.sqlite" --format csv > "docs/results/$c-results.csv"
 done
-if [[ -d campaigns/logs ]] && compgen -G "campaigns/logs/*.log" >/dev/null; then
-  mkdir -p docs/results/logs
-  cp campaigns/logs/*.log docs/results/logs/
-fi
 done_count=0
 for db in "${dbs[@]}"; do
   done_count=$((done_count + $(sqlite3 "$db" "SELECT count(*) FROM task_results")))
