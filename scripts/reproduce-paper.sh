@@ -35,7 +35,8 @@ scripts/build.sh
 j=build/cli/jamsweep
 # The *-topup<k> campaigns are `jamsweep topup` files: more seeds where the runs so far left Sigma
 # or Pi above 3% (their headers say from which results they were planned).
-campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-linear-topup2 paper-hertz
+campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-linear-topup2
+  paper-linear-topup3 paper-hertz
   paper-hertz-seed2 paper-hertz-topup1 constant-pressure)
 for c in "${campaigns[@]}"; do
   db="campaigns/$c.sqlite"
