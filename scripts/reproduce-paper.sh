@@ -37,7 +37,7 @@ j=build/cli/jamsweep
 # or Pi above 3% (their headers say from which results they were planned).
 campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-linear-topup2
   paper-linear-topup3 paper-hertz
-  paper-hertz-seed2 paper-hertz-topup1 constant-pressure)
+  paper-hertz-seed2 paper-hertz-topup1 paper-hertz-topup2 constant-pressure)
 for c in "${campaigns[@]}"; do
   db="campaigns/$c.sqlite"
   if [[ ! -e "$db" && -e "docs/results/$c.sqlite" ]]; then
