@@ -80,6 +80,23 @@ std::string joinTargets(const std::vector<std::string>& targets) {
     return out;
 }
 
+// The processor model and the CPUs this process may use, for the processes table: host names
+// (often just "vm") do not tell two machines apart. Empty where /proc/cpuinfo says nothing.
+std::string machineDescription() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line, model;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+            model = line.substr(line.find(':') + 1);
+            model.erase(0, model.find_first_not_of(" \t"));
+            break;
+        }
+    const unsigned cpus = std::thread::hardware_concurrency();
+    if (model.empty() && cpus == 0) return "";
+    return (model.empty() ? std::string("unknown processor") : model) + ", " +
+           std::to_string(cpus) + (cpus == 1 ? " CPU" : " CPUs");
+}
+
 std::string hostName() {
     char buf[256] = {};
     if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
@@ -219,6 +236,7 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
                    : opt.mpi       ? 0
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     info.command = opt.command;
+    info.machine = machineDescription();
     const std::atomic<bool>& stop = installStopHandlers();
     // Under mpirun the ranks' output is forwarded (through a pty by Open MPI), never a terminal a
     // live line belongs on: MPI runs always write log lines.

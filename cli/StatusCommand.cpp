@@ -79,7 +79,9 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
     int open = 0, killed = 0;
     std::string last = processes.front().last_seen_at;
     for (const ProcessEntry& p : processes) {
-        if (std::find(hosts.begin(), hosts.end(), p.host) == hosts.end()) hosts.push_back(p.host);
+        // The host name, and the machine where the process recorded it (schema 4).
+        const std::string where = p.machine ? p.host + " (" + *p.machine + ")" : p.host;
+        if (std::find(hosts.begin(), hosts.end(), where) == hosts.end()) hosts.push_back(where);
         open += p.ended_at ? 0 : 1;
         killed += p.ended_at && !p.outcome ? 1 : 0;
         last = std::max(last, p.ended_at ? *p.ended_at : p.last_seen_at);

@@ -11,8 +11,10 @@ std::vector<ProcessEntry> listProcesses(ResultStore& store) {
     std::vector<ProcessEntry> out;
     if (store.schemaVersion() < 3) return out;
     auto st = store.database().prepare(
-        "SELECT host, code_version, command, pid, threads, started_at, last_seen_at, ended_at, "
-        "outcome FROM processes ORDER BY started_at, id");
+        std::string("SELECT host, code_version, command, pid, threads, started_at, last_seen_at, "
+                    "ended_at, outcome, ") +
+        (store.schemaVersion() >= 4 ? "machine" : "NULL") +
+        " FROM processes ORDER BY started_at, id");
     while (st.step()) {
         ProcessEntry e;
         e.host = st.getText(0);
@@ -24,6 +26,7 @@ std::vector<ProcessEntry> listProcesses(ResultStore& store) {
         e.last_seen_at = st.getText(6);
         if (!st.isNull(7)) e.ended_at = st.getText(7);
         if (!st.isNull(8)) e.outcome = st.getText(8);
+        if (!st.isNull(9)) e.machine = st.getText(9);
         out.push_back(std::move(e));
     }
     return out;

@@ -18,6 +18,7 @@ struct ProcessEntry {
     // ended_at without an outcome: killed (closed by the next process, at its last heartbeat);
     // neither: running now, or killed since the last process.
     std::optional<std::string> ended_at, outcome;
+    std::optional<std::string> machine; // from schema 4 on
 };
 
 // In start order. Empty for a database older than schema 3, which has no such table.

@@ -18,7 +18,8 @@ std::string_view processOutcomeName(ProcessOutcome o) {
 
 ProcessRecord::ProcessRecord(ResultStore& store, const ProcessInfo& info, double heartbeat_s)
     : m_store(store), m_heartbeat_s(heartbeat_s), m_last_beat(std::chrono::steady_clock::now()) {
-    if (store.schemaVersion() < 3) return;
+    // A store opened for writing is migrated to the current schema; an older one is read-only.
+    if (store.schemaVersion() < kSchemaVersion) return;
     // A row still open was left by a process that was killed: this one holds the database's lock,
     // so none other is running. Its last heartbeat becomes its end; its outcome stays NULL.
     sql::Transaction tx(store.database()); // both or neither
@@ -26,10 +27,15 @@ ProcessRecord::ProcessRecord(ResultStore& store, const ProcessInfo& info, double
     const std::string now = utcNow();
     auto ins = store.database().prepare(
         "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
-        "last_seen_at) VALUES (?, ?, ?, ?, ?, ?, ?)");
+        "last_seen_at, machine) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     ins.bind(1, info.host).bind(2, info.pid).bind(3, info.code_version);
     ins.bind(4, static_cast<std::int64_t>(info.threads)).bind(5, info.command);
-    ins.bind(6, now).bind(7, now).run();
+    ins.bind(6, now).bind(7, now);
+    if (info.machine.empty())
+        ins.bindNull(8);
+    else
+        ins.bind(8, info.machine);
+    ins.run();
     m_id = store.database().lastInsertRowid();
     tx.commit();
     m_open = true;

@@ -21,6 +21,7 @@ struct ProcessInfo {
     std::int64_t pid = 0;
     int threads = 1;     // task threads (per rank under MPI)
     std::string command; // what ran, e.g. "run campaigns/x.toml --threads 2"
+    std::string machine; // e.g. "Intel(R) Xeon(R) Processor @ 2.00GHz, 2 CPUs"; empty: unknown
 };
 
 class ProcessRecord {

@@ -149,6 +149,14 @@ UPDATE meta SET value = '3' WHERE key = 'schema_version';
 PRAGMA user_version = 3;
 )sql";
 
+// Version 3 -> 4: the machine each process ran on (host names alone, such as "vm", do not tell
+// two machines apart); NULL for the rows of earlier processes.
+constexpr const char* kMigrationV4Sql = R"sql(
+ALTER TABLE processes ADD COLUMN machine TEXT;
+UPDATE meta SET value = '4' WHERE key = 'schema_version';
+PRAGMA user_version = 4;
+)sql";
+
 // A v1 database opened read-only is not migrated: this connection-private view puts the v2
 // columns of the results view over it, with every task constant-volume.
 constexpr const char* kReadV1Sql = R"sql(
@@ -253,6 +261,7 @@ void ResultStore::checkSchema(bool may_create) {
         st.bind(1, std::string("created_at")).bind(2, utcNow()).run();
         m_db->exec(migrationV2Sql());
         m_db->exec(kMigrationV3Sql);
+        m_db->exec(kMigrationV4Sql);
         tx.commit();
         m_schema_version = kSchemaVersion;
         return;
@@ -272,7 +281,8 @@ void ResultStore::checkSchema(bool may_create) {
         // In place, in one transaction: a failure leaves the old database as it was.
         sql::Transaction tx(*m_db);
         if (version < 2) m_db->exec(migrationV2Sql());
-        m_db->exec(kMigrationV3Sql);
+        if (version < 3) m_db->exec(kMigrationV3Sql);
+        m_db->exec(kMigrationV4Sql);
         tx.commit();
         m_schema_version = kSchemaVersion;
     }

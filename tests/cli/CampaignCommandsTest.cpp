@@ -245,6 +245,10 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
                       "SELECT count(*) FROM processes WHERE outcome = 'finished' AND command LIKE "
                       "'jamsweep run %small.toml --threads 2' AND threads = 2"),
                   1);
+        // ... with the machine it ran on (schema 4): the processor and the CPUs it could use.
+        ASSERT_EQ(store.database().queryInt(
+                      "SELECT count(*) FROM processes WHERE machine LIKE '%, _% CPU%'"),
+                  1);
         store.database().exec(
             "UPDATE processes SET started_at = '2026-12-14T01:30:00Z', last_seen_at = "
             "'2026-12-14T02:00:00Z', ended_at = '2026-12-14T02:00:00Z';"
@@ -276,6 +280,9 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     EXPECT_TRUE(std::regex_search(
         o.out, std::regex("a\\.sqlite: 1 process \\(0 killed, 0 open[^\n]*, "
                           "2026-12-14T01:00:00Z to 2026-12-14T02:00:00Z, wall time 1h00m\n")))
+        << o.out;
+    EXPECT_TRUE(std::regex_search(
+        o.out, std::regex("a\\.sqlite: [^\n]* on [^ ]+ \\([^\n]*, [0-9]+ CPUs?\\), 2026-12-14")))
         << o.out;
     EXPECT_TRUE(std::regex_search(
         o.out, std::regex("b\\.sqlite: 2 processes \\(0 killed, 1 open[^\n]*elsewhere, "

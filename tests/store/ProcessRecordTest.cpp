@@ -1,5 +1,5 @@
-// The processes table (schema 3): a real version-2 file migrated to it, the rows a process writes,
-// and the wall time added up from them.
+// The processes table (schema 3; the machine column from 4): real version-2 and version-3 files
+// migrated to it, the rows a process writes, and the wall time added up from them.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -28,11 +28,16 @@ using test::readBytes;
 using test::schemaText;
 
 // The committed dump of a database jamsweep 73aa059 (schema 2) wrote.
-void writeV2Database(const fs::path& db) {
-    const std::string dump = readBytes(fs::path(JAMSWEEP_TEST_DATA_DIR) / "v2-73aa059.sql");
-    if (dump.empty()) throw std::runtime_error("tests/store/data/v2-73aa059.sql is missing");
+// A database from the dump of one an earlier build wrote (tests/store/data/).
+void writeDatabaseFromDump(const fs::path& db, const std::string& dump_name) {
+    const std::string dump = readBytes(fs::path(JAMSWEEP_TEST_DATA_DIR) / dump_name);
+    if (dump.empty()) throw std::runtime_error("tests/store/data/" + dump_name + " is missing");
     sql::Database d(db, sql::Database::Mode::ReadWriteCreate);
     d.exec(dump);
+}
+
+void writeV2Database(const fs::path& db) {
+    writeDatabaseFromDump(db, "v2-73aa059.sql");
 }
 
 ProcessEntry entry(const std::string& start, const std::string& last,
@@ -59,10 +64,10 @@ TEST(ProcessRecord, AVersion2DatabaseIsMigratedInPlaceAndKeepsItsResults) {
     }
     {
         ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
-        EXPECT_EQ(store.schemaVersion(), 3);
+        EXPECT_EQ(store.schemaVersion(), 4);
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 3);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 3);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 4);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 4);
         EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         auto st = d.prepare("SELECT sigma, campaign FROM results");
         ASSERT_TRUE(st.step());
@@ -71,6 +76,43 @@ TEST(ProcessRecord, AVersion2DatabaseIsMigratedInPlaceAndKeepsItsResults) {
         EXPECT_EQ(store.status().at(0).done, 1);
     }
     // a migrated file and a new one have the same schema
+    { ResultStore fresh = ResultStore::openForWriting(dir / "new.sqlite"); }
+    sql::Database a(dir / "old.sqlite", sql::Database::Mode::ReadOnly),
+        b(dir / "new.sqlite", sql::Database::Mode::ReadOnly);
+    EXPECT_EQ(schemaText(a), schemaText(b));
+}
+
+// Schema 4 adds the machine: a real version-3 file keeps its process row (machine unknown) and
+// gets the column, with the same schema as a new file; read-only it is left as it is and its row
+// reads back without a machine.
+TEST(ProcessRecord, AVersion3DatabaseGetsTheMachineColumnAndKeepsItsProcesses) {
+    const fs::path dir = test::freshStoreDir("migrate-v3");
+    writeDatabaseFromDump(dir / "old.sqlite", "v3-7bf0960.sql");
+    const std::string before = readBytes(dir / "old.sqlite");
+    {
+        ResultStore store = ResultStore::openForReading(dir / "old.sqlite");
+        EXPECT_EQ(store.schemaVersion(), 3);
+        const auto rows = listProcesses(store);
+        ASSERT_EQ(rows.size(), 1u);
+        EXPECT_EQ(rows[0].code_version, "7bf0960");
+        EXPECT_EQ(rows[0].outcome, std::optional<std::string>("finished"));
+        EXPECT_FALSE(rows[0].machine);
+    }
+    EXPECT_EQ(readBytes(dir / "old.sqlite"), before);
+    {
+        ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
+        EXPECT_EQ(store.schemaVersion(), 4);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM results"), 1);
+        ProcessInfo info;
+        info.machine = "Test CPU @ 1 GHz, 3 CPUs";
+        ProcessRecord record(store, info);
+        record.finish(ProcessOutcome::Finished);
+        const auto rows = listProcesses(store);
+        ASSERT_EQ(rows.size(), 2u);
+        EXPECT_FALSE(rows[0].machine);
+        EXPECT_EQ(rows[0].command, "jamsweep-7bf0960 run v3.toml --threads 1");
+        EXPECT_EQ(rows[1].machine, std::optional<std::string>("Test CPU @ 1 GHz, 3 CPUs"));
+    }
     { ResultStore fresh = ResultStore::openForWriting(dir / "new.sqlite"); }
     sql::Database a(dir / "old.sqlite", sql::Database::Mode::ReadOnly),
         b(dir / "new.sqlite", sql::Database::Mode::ReadOnly);

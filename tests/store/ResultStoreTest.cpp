@@ -356,10 +356,11 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
     }
     {
         ResultStore store = ResultStore::openForWriting(old_db);
-        EXPECT_EQ(store.schemaVersion(), 3); // through 2 (constant pressure) to 3 (processes)
+        // through 2 (constant pressure) and 3 (processes) to 4 (their machine)
+        EXPECT_EQ(store.schemaVersion(), 4);
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 3);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 3);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 4);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 4);
         EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         // every v1 column in its place, the new ones appended
         std::vector<std::string> expected = v1_columns;
