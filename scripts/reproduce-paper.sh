@@ -61,6 +61,7 @@ threads=${threads:-$(nproc)}
 # its lock, which would refuse the whole run: it is left to that process.
 open=()
 for c in "${campaigns[@]}"; do
+  ((report_only == 0)) || break
   if [[ -e "campaigns/$c.sqlite.lock" ]] && ! flock -n "campaigns/$c.sqlite.lock" true; then
     echo "reproduce-paper: $c is running in another process; left to it" >&2
     continue
