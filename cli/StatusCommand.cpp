@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <memory>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "cli/DatabaseArgument.hpp"
 #include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
+#include "sweep/Campaign.hpp"
 #include "sweep/Progress.hpp"
 
 namespace jamsweep::cli {
@@ -31,14 +33,33 @@ std::string particleSteps(double cost) {
     return buf;
 }
 
-void printRow(const std::string& name, const CampaignStatus& s, int cores) {
+// retry: failed tasks the next run retries, open work like the pending ones.
+void printRow(const std::string& name, const CampaignStatus& s, int cores, std::int64_t retry) {
     std::printf("%-24s %8lld %8lld %8lld %8lld %14s %12s\n", name.c_str(),
                 static_cast<long long>(s.pending), static_cast<long long>(s.running),
                 static_cast<long long>(s.done), static_cast<long long>(s.failed),
                 particleSteps(s.remaining_cost).c_str(),
-                etaText(static_cast<double>(s.pending + s.running), s.remaining_cost, s.done_cost,
-                        s.done_wall_s, cores)
+                etaText(static_cast<double>(s.pending + s.running + retry), s.remaining_cost,
+                        s.done_cost, s.done_wall_s, cores)
                     .c_str());
+}
+
+// The failed tasks of a campaign that its next run would retry (attempts below the file's
+// max_attempts; a run's --max-attempts can change that): their count and expected cost. None if
+// the stored text does not parse (a newer file format, say).
+std::pair<std::int64_t, double> retriable(ResultStore& store, const StoredCampaign& c) {
+    int max_attempts = 0;
+    try {
+        max_attempts = parseCampaign(c.text, c.name).max_attempts;
+    } catch (const Error&) {
+        return {0, 0.0};
+    }
+    auto st = store.database().prepare(
+        "SELECT count(*), total(t.cost) FROM campaign_tasks ct JOIN tasks t ON t.id = ct.task_id "
+        "WHERE ct.campaign_id = ? AND t.status = 'failed' AND t.attempts < ?");
+    st.bind(1, c.id).bind(2, static_cast<std::int64_t>(max_attempts));
+    if (!st.step()) return {0, 0.0};
+    return {st.getInt(0), st.getDouble(1)};
 }
 
 void printFailures(ResultStore& store) {
@@ -129,21 +150,35 @@ void addStatusCommand(CLI::App& app) {
         std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
                     "failed", "left (p-steps)", "ETA");
         CampaignStatus total;
+        std::int64_t total_retry = 0;
         int rows = 0;
         for (ResultStore& store : stores) {
-            for (const CampaignStatus& s : store.status()) {
-                printRow(s.name, s, cores);
+            const std::vector<StoredCampaign> stored = store.campaigns();
+            for (CampaignStatus s : store.status()) {
+                std::int64_t retry = 0;
+                for (const StoredCampaign& c : stored)
+                    if (c.name == s.name) {
+                        const auto [count, cost] = retriable(store, c);
+                        s.remaining_cost += cost;
+                        retry = count;
+                    }
+                printRow(s.name, s, cores, retry);
+                total_retry += retry;
                 total.pending += s.pending, total.running += s.running, total.done += s.done;
                 total.failed += s.failed, total.remaining_cost += s.remaining_cost;
                 total.done_cost += s.done_cost, total.done_wall_s += s.done_wall_s;
                 ++rows;
             }
         }
-        if (rows > 1) printRow("total", total, cores);
+        if (rows > 1) printRow("total", total, cores, total_retry);
         std::printf(
-            "(left: the expected particle-steps of the pending and running tasks, counted "
+            "(left: the expected particle-steps of the pending and running tasks%s, counted "
             "whole; ETA: at the finished tasks' rate on %d core%s, too long if they shared their "
             "cores)\n",
+            total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
+                               " failed ones the next run retries (attempts below max_attempts)")
+                                  .c_str()
+                            : "",
             cores, cores == 1 ? "" : "s");
         // Wall time: the union of the processes' times (one that was killed counts to its last
         // heartbeat), so campaigns that ran side by side count once.

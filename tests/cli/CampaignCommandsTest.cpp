@@ -222,6 +222,34 @@ TEST(StatusCommand, CountsByStatus) {
 
 // Several databases: a row per campaign, a total row, the particle-steps left (the cost of the
 // unfinished tasks, N strain / (Gamma dt) each), and a database named twice is counted once.
+// A failed task the next run retries (attempts below the file's max_attempts, 3 by default) is
+// work left; one that has used its attempts is not.
+TEST(StatusCommand, FailedTasksThatWillBeRetriedCountAsLeft) {
+    const fs::path d = freshDir("status-retry");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    double retried = 0;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        store.database().exec(
+            "UPDATE tasks SET status = 'failed', attempts = 1, error = 'x' WHERE id = 1;"
+            "UPDATE tasks SET status = 'failed', attempts = 3, error = 'y' WHERE id = 2;");
+        auto st = store.database().prepare("SELECT cost FROM tasks WHERE id = 1");
+        ASSERT_TRUE(st.step());
+        retried = st.getDouble(0);
+    }
+    char printed[32];
+    std::snprintf(printed, sizeof printed, "%.2e", retried);
+    const std::string expected_left =
+        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const Outcome o = sh("status " + (d / "c.sqlite").string() + " --threads 1");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_TRUE(std::regex_search(
+        o.out, std::regex("small +0 +0 +2 +2 +" + expected_left + " +[0-9][^ ]*\n")))
+        << o.out;
+    EXPECT_NE(o.out.find("and of the 1 failed ones the next run retries"), std::string::npos)
+        << o.out;
+}
+
 TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     const fs::path d = freshDir("status-many");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");
