@@ -332,23 +332,12 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     FarmCoordinator farm(session.size(), fo);
     RunOptions rank0 = opt;
     rank0.command += " (" + std::to_string(session.size()) + " ranks)";
-    // runTargets allows one database under MPI.
+    // runTargets allows one database under MPI (its sources are that database's open tasks).
     const int code = runTargets(
-        rank0, resume, [&farm, &stop](std::vector<SweepSource> sources, const SweepOptions& so) {
-            SweepReport all;
-            for (std::size_t k = 0; k < sources.size() && !stop.load(); ++k) {
-                const SweepReport r = farm.run(*sources[k].store, std::move(sources[k].tasks), so);
-                all.threads = r.threads;
-                all.done += r.done;
-                all.failed += r.failed;
-                all.interrupted += r.interrupted;
-                all.resumed += r.resumed;
-                all.wall_s += r.wall_s;
-                all.busy_s += r.busy_s;
-                all.cpu_s += r.cpu_s;
-            }
-            all.lost_workers = static_cast<int>(farm.lostWorkers().size());
-            return all;
+        rank0, resume, [&farm](std::vector<SweepSource> sources, const SweepOptions& so) {
+            SweepReport r = farm.run(*sources.at(0).store, std::move(sources.at(0).tasks), so);
+            r.lost_workers = static_cast<int>(farm.lostWorkers().size());
+            return r;
         });
     farm.shutdown();
     if (!farm.lostWorkers().empty()) {

@@ -48,7 +48,7 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads,
     m_threads = threads;
     m_state.assign(tasks.size(), 0);
     m_baseline.assign(tasks.size(), -1.0);
-    // `resume` of a database with several campaigns calls begin() once per campaign.
+    // A Progress may see more than one sweep: each begin() starts the counts afresh.
     m_done = m_failed = m_running = m_interrupted = 0;
     m_done_cost = 0.0;
     m_start = m_last_draw = std::chrono::steady_clock::now();
