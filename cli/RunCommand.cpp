@@ -191,37 +191,56 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     std::size_t open_dbs = 0;
     double checkpoint_s = 0.0; // --checkpoint-interval is already in each campaign's value
     for (auto& d : dbs) {
-        // Two campaigns of one database may share a task: it runs once.
-        std::set<std::int64_t> seen;
-        for (Campaign campaign : d->campaigns) {
+        // Every campaign of the database is prepared before any is reported: a later one with a
+        // larger max_attempts may retry a task an earlier one counts as failed for good.
+        std::vector<std::pair<const Campaign*, PreparedCampaign>> prepared_all;
+        std::vector<Campaign> campaigns = d->campaigns;
+        for (Campaign& campaign : campaigns) {
             if (opt.max_attempts > 0) campaign.max_attempts = opt.max_attempts;
             if (opt.checkpoint_interval_s > 0)
                 campaign.checkpoint_interval_s = opt.checkpoint_interval_s;
-            const PreparedCampaign prepared = prepareCampaign(*d->store, campaign);
-            std::size_t added = 0;
+            prepared_all.emplace_back(&campaign, prepareCampaign(*d->store, campaign));
+        }
+        // Two campaigns of one database may share a task: it runs once.
+        std::set<std::int64_t> seen;
+        std::vector<std::size_t> added(prepared_all.size(), 0);
+        for (std::size_t c = 0; c < prepared_all.size(); ++c) {
+            const auto& [campaign, prepared] = prepared_all[c];
             for (const TaskRow& t : prepared.open)
                 if (seen.insert(t.id).second) {
                     d->open.push_back(t);
-                    ++added;
+                    ++added[c];
                 }
             // The sweep checkpoints as often as the most demanding campaign with work asks.
             if (!prepared.open.empty())
                 checkpoint_s = checkpoint_s > 0
-                                   ? std::min(checkpoint_s, campaign.checkpoint_interval_s)
-                                   : campaign.checkpoint_interval_s;
+                                   ? std::min(checkpoint_s, campaign->checkpoint_interval_s)
+                                   : campaign->checkpoint_interval_s;
+        }
+        for (std::size_t c = 0; c < prepared_all.size(); ++c) {
+            const auto& [campaign, prepared] = prepared_all[c];
+            std::size_t retried_elsewhere = 0;
+            for (std::int64_t id : prepared.failed_ids)
+                retried_elsewhere += seen.count(id);
+            const std::size_t failed = prepared.failed - retried_elsewhere;
+            std::string notes;
+            if (retried_elsewhere > 0)
+                notes += ", " + std::to_string(retried_elsewhere) +
+                         " of its failed tasks retried under another campaign's max_attempts";
+            if (added[c] < prepared.open.size())
+                notes += ", the others shared with a campaign above";
             std::printf(
                 "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
                 "from an interrupted process, %zu retried)%s; database %s\n",
-                campaign.name.c_str(), prepared.total, prepared.done, prepared.failed,
-                prepared.open.size(), prepared.interrupted_reset, prepared.retried,
-                added < prepared.open.size() ? ", the others shared with a campaign above" : "",
-                d->path.c_str());
+                campaign->name.c_str(), prepared.total, prepared.done, failed,
+                prepared.open.size() + retried_elsewhere, prepared.interrupted_reset,
+                prepared.retried + retried_elsewhere, notes.c_str(), d->path.c_str());
             if (prepared.unlinked > 0)
                 std::printf(
                     "campaign %s: %zu tasks of an earlier version of the file are no longer in "
                     "it (their results stay in the database, outside this campaign)\n",
-                    campaign.name.c_str(), prepared.unlinked);
-            if (prepared.failed > 0) exit_code = 3;
+                    campaign->name.c_str(), prepared.unlinked);
+            if (failed > 0) exit_code = 3;
         }
         open_dbs += d->open.empty() ? 0 : 1;
     }

@@ -48,9 +48,10 @@ PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign) {
         ++p.total;
         if (row.status == TaskStatus::Done)
             ++p.done;
-        else if (row.status == TaskStatus::Failed)
+        else if (row.status == TaskStatus::Failed) {
             ++p.failed;
-        else
+            p.failed_ids.push_back(row.id);
+        } else
             p.open.push_back(std::move(row));
     }
     return p;

@@ -21,6 +21,9 @@ struct PreparedCampaign {
     std::vector<TaskRow> open; // pending after the resets, to run now
     std::size_t total = 0, done = 0, failed = 0, interrupted_reset = 0, retried = 0;
     std::size_t unlinked = 0; // tasks of an earlier version of the file that it no longer has
+    // The tasks counted in failed. Another campaign of the database with a larger max_attempts
+    // may still retry one of them in the same run.
+    std::vector<std::int64_t> failed_ids;
 };
 
 PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign);

@@ -67,6 +67,16 @@ int lines(const std::string& s) {
     return jamsweep::test::lineCount(s);
 }
 
+// A one-point-per-rate campaign of 256 particles at nu = 0.62; `run` is extra [run] lines.
+std::string writeCampaign(const fs::path& d, const std::string& name, const std::string& gammas,
+                          const std::string& run = "") {
+    std::ofstream(d / (name + ".toml"))
+        << "[campaign]\nname = \"" << name << "\"\n[model]\nn = 256\n[run]\n"
+        << "equilibrate_strain = 0.2\nproduction_strain = 0.4\n"
+        << run << "[grid]\nnu = [0.62]\ngamma = [" << gammas << "]\n";
+    return (d / (name + ".toml")).string();
+}
+
 } // namespace
 
 TEST(RunCommand, BadCampaignFilesAreRefusedWithExitCode2AndWriteNothing) {
@@ -443,11 +453,7 @@ TEST(RunCommand, OrderStartsTheLongestOrTheShortestTasksFirst) {
 TEST(RunCommand, SeveralCampaignFilesRunAsOneSweep) {
     const fs::path d = freshDir("several");
     auto write = [&](const std::string& name, const std::string& gammas) {
-        std::ofstream(d / (name + ".toml"))
-            << "[campaign]\nname = \"" << name << "\"\n[model]\nn = 256\n[run]\n"
-            << "equilibrate_strain = 0.2\nproduction_strain = 0.4\n[grid]\nnu = [0.62]\n"
-            << "gamma = [" << gammas << "]\n";
-        return (d / (name + ".toml")).string();
+        return writeCampaign(d, name, gammas);
     };
     const std::string a = write("a", "1e-2, 5e-2"), b = write("b", "2e-2, 5e-2");
     const Outcome o = sh("run " + a + " " + b + " --threads 1 --order shortest-first");
@@ -503,4 +509,38 @@ TEST(RunCommand, SeveralCampaignFilesRunAsOneSweep) {
     jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "s.sqlite");
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks"), 3);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 1);
+}
+
+// A task one campaign has failed for good (its max_attempts used) and another campaign of the
+// same database still retries is not a failure of the run: if the retry succeeds the run exits 0.
+TEST(RunCommand, AFailedTaskAnotherCampaignRetriesIsNotAFailureOfTheRun) {
+    const fs::path d = freshDir("retried-elsewhere");
+    const std::string a = writeCampaign(d, "a", "5e-2", "max_attempts = 1\n"),
+                      b = writeCampaign(d, "b", "5e-2");
+    const std::string db = (d / "s.sqlite").string();
+    ASSERT_EQ(sh("run " + a + " " + b + " --db " + db + " --threads 1").exit_code, 0);
+    auto failTheTask = [&] {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(db);
+        store.database().exec(
+            "DELETE FROM task_results; UPDATE tasks SET status = 'failed', error = 'x';"
+            "INSERT INTO task_errors(task_id, attempt, error, at) SELECT id, 1, 'x', "
+            "'2026-12-16T00:00:00Z' FROM tasks");
+    };
+    // Alone, a has used its one attempt: failed for good, exit 3, nothing run.
+    failTheTask();
+    const Outcome alone = sh("run " + a + " --db " + db + " --threads 1");
+    EXPECT_EQ(alone.exit_code, 3) << alone.out;
+    EXPECT_NE(alone.out.find("1 tasks, 0 done, 1 failed for good, 0 to run"), std::string::npos)
+        << alone.out;
+    // With b (3 attempts) it is retried, succeeds, and the run exits 0.
+    const Outcome both = sh("run " + a + " " + b + " --db " + db + " --threads 1");
+    EXPECT_EQ(both.exit_code, 0) << both.out;
+    EXPECT_NE(both.out.find("campaign a: 1 tasks, 0 done, 0 failed for good, 1 to run (0 resumed "
+                            "from an interrupted process, 1 retried), 1 of its failed tasks "
+                            "retried under another campaign's max_attempts"),
+              std::string::npos)
+        << both.out;
+    jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(db);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks WHERE status = 'done'"), 1);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 1);
 }
