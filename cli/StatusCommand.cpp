@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -18,12 +20,59 @@ namespace jamsweep::cli {
 
 namespace {
 
-std::string etaText(double open, double remaining_cost, double done_cost, double done_wall_s,
-                    int cores) {
-    // Rate from finished tasks, in particle-steps per core-second.
-    const double rate = done_wall_s > 0 ? done_cost / done_wall_s : 0.0;
+// The ETA's rate: particle-steps per CPU-second of each law, over the kRateTasks most recently
+// finished tasks of that law in all the databases given. CPU time, unlike wall time, leaves out
+// the time a task waited for a core, and recent tasks ran on the machine that runs the campaigns
+// now (the rate of an earlier machine can differ several-fold).
+constexpr int kRateTasks = 20;
+
+// Particle-steps done in `seconds` (CPU or wall) by `tasks` finished tasks.
+struct LawRate {
+    double cost = 0.0, seconds = 0.0;
+    int tasks = 0;
+};
+
+std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores) {
+    std::vector<FinishedTaskTime> all;
+    for (ResultStore& store : stores) {
+        const std::vector<FinishedTaskTime> recent = store.recentFinishedTaskTimes(kRateTasks);
+        all.insert(all.end(), recent.begin(), recent.end());
+    }
+    std::stable_sort(all.begin(), all.end(),
+                     [](const auto& a, const auto& b) { return a.finished_at > b.finished_at; });
+    std::map<std::string, LawRate> rates;
+    for (const FinishedTaskTime& t : all) {
+        LawRate& r = rates[t.law];
+        if (r.tasks == kRateTasks) continue;
+        r.cost += t.cost, r.seconds += t.cpu_s, ++r.tasks;
+    }
+    return rates;
+}
+
+// Seconds to run `remaining_cost` on `cores`: at its law's CPU-time rate, else (marked `wall`)
+// at the wall-time rate of the finished tasks of its law in the databases given, too long if
+// they shared their cores.
+struct Eta {
+    std::optional<double> seconds;
+    bool wall = false;
+};
+
+Eta eta(const CampaignStatus& s, const std::map<std::string, LawRate>& cpu_rates,
+        const std::map<std::string, LawRate>& wall_rates, int cores) {
+    if (s.remaining_cost <= 0) return {0.0, false};
+    for (const auto* rates : {&cpu_rates, &wall_rates}) {
+        const auto it = rates->find(s.law);
+        if (it != rates->end() && it->second.seconds > 0 && it->second.cost > 0)
+            return {s.remaining_cost / (it->second.cost / it->second.seconds) / cores,
+                    rates == &wall_rates};
+    }
+    return {};
+}
+
+std::string etaText(double open, const Eta& e) {
     if (open == 0) return "-";
-    return rate > 0 ? formatDuration(remaining_cost / rate / cores) : "?";
+    if (!e.seconds) return "?";
+    return formatDuration(*e.seconds) + (e.wall ? "*" : "");
 }
 
 std::string particleSteps(double cost) {
@@ -34,14 +83,12 @@ std::string particleSteps(double cost) {
 }
 
 // retry: failed tasks the next run retries, open work like the pending ones.
-void printRow(const std::string& name, const CampaignStatus& s, int cores, std::int64_t retry) {
+void printRow(const std::string& name, const CampaignStatus& s, const Eta& e, std::int64_t retry) {
     std::printf("%-24s %8lld %8lld %8lld %8lld %14s %12s\n", name.c_str(),
                 static_cast<long long>(s.pending), static_cast<long long>(s.running),
                 static_cast<long long>(s.done), static_cast<long long>(s.failed),
                 particleSteps(s.remaining_cost).c_str(),
-                etaText(static_cast<double>(s.pending + s.running + retry), s.remaining_cost,
-                        s.done_cost, s.done_wall_s, cores)
-                    .c_str());
+                etaText(static_cast<double>(s.pending + s.running + retry), e).c_str());
 }
 
 // The failed tasks of a campaign that its next run would retry (attempts below the file's
@@ -149,9 +196,14 @@ void addStatusCommand(CLI::App& app) {
             stores.push_back(ResultStore::openForReading(path));
         std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
                     "failed", "left (p-steps)", "ETA");
-        CampaignStatus total;
-        std::int64_t total_retry = 0;
-        int rows = 0;
+        const std::map<std::string, LawRate> rates = lawRates(stores);
+        // Every campaign first (the fallback rate pools the finished tasks of each law).
+        struct Row {
+            CampaignStatus s;
+            std::int64_t retry = 0;
+        };
+        std::vector<Row> all_rows;
+        std::map<std::string, LawRate> wall_rates;
         for (ResultStore& store : stores) {
             const std::vector<StoredCampaign> stored = store.campaigns();
             for (CampaignStatus s : store.status()) {
@@ -162,24 +214,52 @@ void addStatusCommand(CLI::App& app) {
                         s.remaining_cost += cost;
                         retry = count;
                     }
-                printRow(s.name, s, cores, retry);
-                total_retry += retry;
-                total.pending += s.pending, total.running += s.running, total.done += s.done;
-                total.failed += s.failed, total.remaining_cost += s.remaining_cost;
-                total.done_cost += s.done_cost, total.done_wall_s += s.done_wall_s;
-                ++rows;
+                LawRate& w = wall_rates[s.law];
+                w.cost += s.done_cost, w.seconds += s.done_wall_s, w.tasks += s.done;
+                all_rows.push_back({s, retry});
             }
         }
-        if (rows > 1) printRow("total", total, cores, total_retry);
+        CampaignStatus total;
+        Eta total_eta{0.0, false};
+        std::int64_t total_retry = 0;
+        const std::size_t rows = all_rows.size();
+        bool any_wall = false;
+        for (const auto& [s, retry] : all_rows) {
+            const Eta e = eta(s, rates, wall_rates, cores);
+            printRow(s.name, s, e, retry);
+            // The total: every campaign's work one after another on the same cores.
+            if (total_eta.seconds && e.seconds)
+                *total_eta.seconds += *e.seconds;
+            else
+                total_eta.seconds.reset();
+            const bool open = s.pending + s.running + retry > 0;
+            total_eta.wall = total_eta.wall || (e.wall && open);
+            any_wall = any_wall || (e.wall && open);
+            total_retry += retry;
+            total.pending += s.pending, total.running += s.running, total.done += s.done;
+            total.failed += s.failed, total.remaining_cost += s.remaining_cost;
+        }
+        if (rows > 1) printRow("total", total, total_eta, total_retry);
+        std::string measured;
+        for (const auto& [law, r] : rates) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "%s%s %.3g (%d task%s)", measured.empty() ? "" : ", ",
+                          law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s");
+            measured += buf;
+        }
         std::printf(
             "(left: the expected particle-steps of the pending and running tasks%s, counted "
-            "whole; ETA: at the finished tasks' rate on %d core%s, too long if they shared their "
-            "cores)\n",
+            "whole; ETA: on %d core%s at the particle-steps per CPU-second of the last %d "
+            "finished tasks of each law%s%s)\n",
             total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
                                " failed ones the next run retries (attempts below max_attempts)")
                                   .c_str()
                             : "",
-            cores, cores == 1 ? "" : "s");
+            cores, cores == 1 ? "" : "s", kRateTasks,
+            measured.empty() ? " (none has its CPU time yet: schema 5)" : (": " + measured).c_str(),
+            any_wall ? "; * at the wall-time rate of the finished tasks of the law, too long if "
+                       "they shared their cores"
+                     : "");
         // Wall time: the union of the processes' times (one that was killed counts to its last
         // heartbeat), so campaigns that ran side by side count once.
         std::vector<ProcessEntry> all;

@@ -157,6 +157,22 @@ UPDATE meta SET value = '4' WHERE key = 'schema_version';
 PRAGMA user_version = 4;
 )sql";
 
+// Version 4 -> 5: the CPU time each task's threads got, summed over its segments like wall_s
+// (the ETA's rate; wall time overstates a task's cost when tasks shared cores). NULL for the
+// tasks of earlier versions, and for good for those that ran a segment before it.
+constexpr const char* kMigrationV5Sql = R"sql(
+ALTER TABLE tasks ADD COLUMN cpu_s REAL;
+UPDATE meta SET value = '5' WHERE key = 'schema_version';
+PRAGMA user_version = 5;
+)sql";
+
+// Adds a segment's CPU time (parameter ?2) to tasks.cpu_s, which stays NULL (unknown) once a
+// segment was not measured: one before schema 5 left wall_s set and cpu_s NULL. Used in UPDATE
+// tasks, where wall_s and cpu_s are the values before the update.
+constexpr const char* kAddCpuSql =
+    "cpu_s = CASE WHEN ?2 IS NOT NULL AND (wall_s IS NULL OR cpu_s IS NOT NULL) "
+    "THEN coalesce(cpu_s, 0) + ?2 END";
+
 // A v1 database opened read-only is not migrated: this connection-private view puts the v2
 // columns of the results view over it, with every task constant-volume.
 constexpr const char* kReadV1Sql = R"sql(
@@ -262,6 +278,7 @@ void ResultStore::checkSchema(bool may_create) {
         m_db->exec(migrationV2Sql());
         m_db->exec(kMigrationV3Sql);
         m_db->exec(kMigrationV4Sql);
+        m_db->exec(kMigrationV5Sql);
         tx.commit();
         m_schema_version = kSchemaVersion;
         return;
@@ -282,7 +299,8 @@ void ResultStore::checkSchema(bool may_create) {
         sql::Transaction tx(*m_db);
         if (version < 2) m_db->exec(migrationV2Sql());
         if (version < 3) m_db->exec(kMigrationV3Sql);
-        m_db->exec(kMigrationV4Sql);
+        if (version < 4) m_db->exec(kMigrationV4Sql);
+        m_db->exec(kMigrationV5Sql);
         tx.commit();
         m_schema_version = kSchemaVersion;
     }
@@ -406,7 +424,7 @@ std::vector<CampaignStatus> ResultStore::status() {
         "sum(t.status = 'failed'), "
         "total(CASE WHEN t.status IN ('pending', 'running') THEN t.cost END), "
         "total(CASE WHEN t.status = 'done' THEN t.cost END), "
-        "total(CASE WHEN t.status = 'done' THEN t.wall_s END) "
+        "total(CASE WHEN t.status = 'done' THEN t.wall_s END), coalesce(min(t.law), '') "
         "FROM campaigns c LEFT JOIN campaign_tasks ct ON ct.campaign_id = c.id "
         "LEFT JOIN tasks t ON t.id = ct.task_id GROUP BY c.id ORDER BY c.id");
     std::vector<CampaignStatus> out;
@@ -417,6 +435,7 @@ std::vector<CampaignStatus> ResultStore::status() {
         s.failed = st.getInt(4);
         s.remaining_cost = st.getDouble(5), s.done_cost = st.getDouble(6),
         s.done_wall_s = st.getDouble(7);
+        s.law = st.getText(8);
         out.push_back(s);
     }
     return out;
@@ -468,7 +487,8 @@ void ResultStore::markRunning(std::int64_t task, const std::string& host,
     tx.commit();
 }
 
-void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double wall_s) {
+void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double wall_s,
+                           std::optional<double> cpu_s) {
     double gamma = 0.0;
     {
         auto g = m_db->prepare("SELECT gamma FROM tasks WHERE id = ?");
@@ -527,29 +547,46 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     st.bind(k++, r.nu ? finite(r.nu->error) : std::nullopt);
     st.bind(k++, r.nu ? std::optional<double>(r.nu->effective_samples) : std::nullopt);
     st.run();
-    auto up = m_db->prepare("UPDATE tasks SET status = 'done', error = NULL, finished_at = ?, "
-                            "wall_s = coalesce(wall_s, 0) + ? WHERE id = ?");
-    up.bind(1, utcNow()).bind(2, wall_s).bind(3, task).run();
+    auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'done', error = NULL, "
+                                        "finished_at = ?1, wall_s = coalesce(wall_s, 0) + ?3, ") +
+                            kAddCpuSql + " WHERE id = ?4");
+    up.bind(1, utcNow()).bind(2, cpu_s).bind(3, wall_s).bind(4, task).run();
     tx.commit();
 }
 
-void ResultStore::markFailed(std::int64_t task, const std::string& error, double wall_s) {
+void ResultStore::markFailed(std::int64_t task, const std::string& error, double wall_s,
+                             std::optional<double> cpu_s) {
     sql::Transaction tx(*m_db);
-    auto up = m_db->prepare("UPDATE tasks SET status = 'failed', error = ?, finished_at = ?, "
-                            "wall_s = coalesce(wall_s, 0) + ? WHERE id = ?");
-    up.bind(1, error).bind(2, utcNow()).bind(3, wall_s).bind(4, task).run();
+    auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'failed', error = ?1, "
+                                        "finished_at = ?3, wall_s = coalesce(wall_s, 0) + ?4, ") +
+                            kAddCpuSql + " WHERE id = ?5");
+    up.bind(1, error).bind(2, cpu_s).bind(3, utcNow()).bind(4, wall_s).bind(5, task).run();
     auto log = m_db->prepare("INSERT INTO task_errors(task_id, attempt, error, at) "
                              "SELECT id, attempts, ?, ? FROM tasks WHERE id = ?");
     log.bind(1, error).bind(2, utcNow()).bind(3, task).run();
     tx.commit();
 }
 
-void ResultStore::markInterrupted(std::int64_t task, double wall_s) {
+void ResultStore::markInterrupted(std::int64_t task, double wall_s, std::optional<double> cpu_s) {
     sql::Transaction tx(*m_db);
-    auto up = m_db->prepare("UPDATE tasks SET status = 'pending', wall_s = coalesce(wall_s, 0) + ? "
-                            "WHERE id = ? AND status = 'running'");
-    up.bind(1, wall_s).bind(2, task).run();
+    auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'pending', wall_s = "
+                                        "coalesce(wall_s, 0) + ?1, ") +
+                            kAddCpuSql + " WHERE id = ?3 AND status = 'running'");
+    up.bind(1, wall_s).bind(2, cpu_s).bind(3, task).run();
     tx.commit();
+}
+
+std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law) {
+    std::vector<FinishedTaskTime> out;
+    if (m_schema_version < 5) return out;
+    auto st = m_db->prepare(
+        "SELECT law, cost, cpu_s, finished_at FROM (SELECT law, cost, cpu_s, finished_at, "
+        "row_number() OVER (PARTITION BY law ORDER BY finished_at DESC, id DESC) AS k FROM tasks "
+        "WHERE status = 'done' AND cpu_s > 0) WHERE k <= ? ORDER BY finished_at DESC");
+    st.bind(1, static_cast<std::int64_t>(per_law));
+    while (st.step())
+        out.push_back({st.getText(0), st.getDouble(1), st.getDouble(2), st.getText(3)});
+    return out;
 }
 
 } // namespace jamsweep

@@ -17,7 +17,7 @@ namespace jamsweep {
 
 // 2 adds constant-pressure tasks, 3 the processes table; an older database is migrated when
 // opened for writing (docs/schema.md).
-inline constexpr std::int64_t kSchemaVersion = 4;
+inline constexpr std::int64_t kSchemaVersion = 5;
 inline constexpr std::int64_t kApplicationId = 0x4A4D5357; // "JMSW"
 
 enum class TaskStatus { Pending, Running, Done, Failed };
@@ -51,6 +51,16 @@ struct CampaignStatus {
     std::int64_t pending = 0, running = 0, done = 0, failed = 0;
     double remaining_cost = 0.0; // particle-steps of the pending and running tasks
     double done_cost = 0.0, done_wall_s = 0.0;
+    std::string law; // of the campaign's tasks (one law per campaign file); empty if none
+};
+
+// A finished task's expected particle-steps and the CPU time its threads got over all its
+// segments and attempts (schema 5; tasks with a segment before it have none).
+struct FinishedTaskTime {
+    std::string law;
+    double cost = 0.0;
+    double cpu_s = 0.0;
+    std::string finished_at;
 };
 
 class ResultStore {
@@ -85,14 +95,22 @@ public:
     int retryFailed(std::int64_t campaign_id, int max_attempts);
 
     void markRunning(std::int64_t task, const std::string& host, const std::string& code_version);
-    void markDone(std::int64_t task, const SimulationResult& result, double wall_s);
-    // wall_s: this process's time on the task, added to the task's total.
-    void markFailed(std::int64_t task, const std::string& error, double wall_s = 0.0);
-    void markInterrupted(std::int64_t task, double wall_s = 0.0);
+    // wall_s: this process's time on the task, added to the task's total; cpu_s: the CPU time
+    // its thread got meanwhile, added likewise. Not measured (nullopt), or a segment before
+    // schema 5, and the task's CPU time is unknown (NULL) from then on.
+    void markDone(std::int64_t task, const SimulationResult& result, double wall_s,
+                  std::optional<double> cpu_s = std::nullopt);
+    void markFailed(std::int64_t task, const std::string& error, double wall_s = 0.0,
+                    std::optional<double> cpu_s = std::nullopt);
+    void markInterrupted(std::int64_t task, double wall_s = 0.0,
+                         std::optional<double> cpu_s = std::nullopt);
+    // The done tasks with a known CPU time, the `per_law` most recently finished of each law
+    // (none before schema 5), newest first.
+    std::vector<FinishedTaskTime> recentFinishedTaskTimes(int per_law);
 
     sql::Database& database() noexcept { return *m_db; }
     const std::filesystem::path& path() const noexcept { return m_path; }
-    // The file's schema version: kSchemaVersion, or older (1 to 3) for a file opened read-only.
+    // The file's schema version: kSchemaVersion, or older (1 to 4) for a file opened read-only.
     std::int64_t schemaVersion() const noexcept { return m_schema_version; }
     // <db stem>.runs/ beside the database: the HDF5 run files.
     std::filesystem::path runsDirectory() const;

@@ -31,15 +31,15 @@ void recordOutcome(ResultStore& store, std::int64_t task_id, const TaskOutcome& 
     report.resumed += o.resumed ? 1 : 0;
     switch (o.kind) {
     case TaskOutcome::Kind::Done:
-        store.markDone(task_id, o.result, o.wall_s);
+        store.markDone(task_id, o.result, o.wall_s, o.cpu_s);
         ++report.done;
         break;
     case TaskOutcome::Kind::Failed:
-        store.markFailed(task_id, o.error, o.wall_s);
+        store.markFailed(task_id, o.error, o.wall_s, o.cpu_s);
         ++report.failed;
         break;
     case TaskOutcome::Kind::Interrupted:
-        store.markInterrupted(task_id, o.wall_s);
+        store.markInterrupted(task_id, o.wall_s, o.cpu_s);
         ++report.interrupted;
         break;
     }

@@ -260,6 +260,67 @@ TEST(StatusCommand, FailedTasksThatWillBeRetriedCountAsLeft) {
         << o.out;
 }
 
+// The ETA runs the particle-steps left at the particle-steps per CPU-second of the 20 most
+// recently finished tasks of the law (older, slower ones left out); without CPU times (tasks
+// from before schema 5) at the wall-time rate of the law's finished tasks, marked with *.
+TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
+    const fs::path d = freshDir("status-rate");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    const std::string db = (d / "c.sqlite").string();
+    double left = 0;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        jamsweep::sql::Database& sq = store.database();
+        ASSERT_EQ(sq.queryInt("SELECT count(*) FROM tasks WHERE status = 'done' AND cpu_s > 0"), 4)
+            << "a run records each task's CPU time";
+        auto st = sq.prepare("SELECT cost FROM tasks WHERE id = 1");
+        ASSERT_TRUE(st.step());
+        left = st.getDouble(0);
+        // Three old tasks at a rate 1e4 times slower, then 20 new ones (in no campaign) that
+        // run `left` particle-steps in 7200 CPU-s each: the ETA of task 1 is 2 hours on 1 core.
+        sq.exec("UPDATE tasks SET status = 'pending' WHERE id = 1;"
+                "UPDATE tasks SET cpu_s = cost * 1e4, finished_at = '2026-01-01T00:00:00Z' "
+                "WHERE id > 1;"
+                "WITH RECURSIVE k(v) AS (SELECT 1 UNION ALL SELECT v + 1 FROM k WHERE v < 20) "
+                "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, "
+                "production_strain, nu, gamma, seed, status, attempts, cost, run_file, "
+                "created_at, finished_at, wall_s, cpu_s) SELECT t.key || ';copy=' || v, t.hash "
+                "|| v, t.law, t.n, t.eta, t.dt, t.skin, t.equilibrate_strain, "
+                "t.production_strain, t.nu, t.gamma, t.seed, 'done', 1, t.cost, t.run_file, "
+                "t.created_at, '2026-06-01T00:00:00Z', 1.0, 7200.0 FROM k, tasks t WHERE "
+                "t.id = 1");
+    }
+    char printed[32];
+    std::snprintf(printed, sizeof printed, "%.2e", left);
+    const std::string left_re =
+        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const Outcome o = sh("status " + db + " --threads 1");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_TRUE(std::regex_search(o.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +2h00m\n")))
+        << o.out;
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "linear %.3g (20 tasks)", left / 7200.0);
+    EXPECT_NE(o.out.find(rate), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find("wall-time rate"), std::string::npos) << o.out;
+    EXPECT_TRUE(std::regex_search(sh("status " + db + " --threads 2").out,
+                                  std::regex(left_re + " +1h00m\n")));
+
+    // No CPU times: the wall-time rate of the campaign's three finished tasks, marked.
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        store.database().exec("UPDATE tasks SET cpu_s = NULL; UPDATE tasks SET wall_s = "
+                              "cost * 3600 / " +
+                              std::to_string(left) + " WHERE id IN (2, 3, 4)");
+    }
+    const Outcome w = sh("status " + db + " --threads 1");
+    ASSERT_EQ(w.exit_code, 0) << w.out;
+    EXPECT_TRUE(std::regex_search(w.out, std::regex(left_re + " +1h00m\\*\n"))) << w.out;
+    EXPECT_NE(w.out.find("none has its CPU time yet"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("* at the wall-time rate of the finished tasks of the law"),
+              std::string::npos)
+        << w.out;
+}
+
 TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     const fs::path d = freshDir("status-many");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");

@@ -64,10 +64,10 @@ TEST(ProcessRecord, AVersion2DatabaseIsMigratedInPlaceAndKeepsItsResults) {
     }
     {
         ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
-        EXPECT_EQ(store.schemaVersion(), 4);
+        EXPECT_EQ(store.schemaVersion(), 5);
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 4);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 4);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 5);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 5);
         EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         auto st = d.prepare("SELECT sigma, campaign FROM results");
         ASSERT_TRUE(st.step());
@@ -101,7 +101,7 @@ TEST(ProcessRecord, AVersion3DatabaseGetsTheMachineColumnAndKeepsItsProcesses) {
     EXPECT_EQ(readBytes(dir / "old.sqlite"), before);
     {
         ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
-        EXPECT_EQ(store.schemaVersion(), 4);
+        EXPECT_EQ(store.schemaVersion(), 5);
         EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM results"), 1);
         ProcessInfo info;
         info.machine = "Test CPU @ 1 GHz, 3 CPUs";
@@ -112,6 +112,47 @@ TEST(ProcessRecord, AVersion3DatabaseGetsTheMachineColumnAndKeepsItsProcesses) {
         EXPECT_FALSE(rows[0].machine);
         EXPECT_EQ(rows[0].command, "jamsweep-7bf0960 run v3.toml --threads 1");
         EXPECT_EQ(rows[1].machine, std::optional<std::string>("Test CPU @ 1 GHz, 3 CPUs"));
+    }
+    { ResultStore fresh = ResultStore::openForWriting(dir / "new.sqlite"); }
+    sql::Database a(dir / "old.sqlite", sql::Database::Mode::ReadOnly),
+        b(dir / "new.sqlite", sql::Database::Mode::ReadOnly);
+    EXPECT_EQ(schemaText(a), schemaText(b));
+}
+
+// Schema 5 adds the tasks' CPU time: a real version-4 file (a finished task, and one
+// interrupted after 5 s) gets the column, NULL for both, and the interrupted one stays unknown
+// when it finishes now (its first segment was not measured); read-only it is left as it is and
+// has no rates; the migrated schema is a new file's.
+TEST(ProcessRecord, AVersion4DatabaseGetsTheCpuTimeColumnUnknownForItsTasks) {
+    const fs::path dir = test::freshStoreDir("migrate-v4");
+    writeDatabaseFromDump(dir / "old.sqlite", "v4-433ca33.sql");
+    const std::string before = readBytes(dir / "old.sqlite");
+    {
+        ResultStore store = ResultStore::openForReading(dir / "old.sqlite");
+        EXPECT_EQ(store.schemaVersion(), 4);
+        EXPECT_TRUE(store.recentFinishedTaskTimes(5).empty());
+        ASSERT_EQ(store.status().size(), 1u);
+        EXPECT_EQ(store.status()[0].law, "linear");
+        EXPECT_EQ(store.status()[0].pending, 1);
+    }
+    EXPECT_EQ(readBytes(dir / "old.sqlite"), before);
+    {
+        ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
+        EXPECT_EQ(store.schemaVersion(), 5);
+        EXPECT_EQ(store.database().queryInt(
+                      "SELECT count(*) FROM tasks WHERE cpu_s IS NULL AND wall_s > 0"),
+                  2);
+        const std::int64_t pending =
+            store.database().queryInt("SELECT id FROM tasks WHERE status = 'pending'");
+        store.markRunning(pending, "host", "v5");
+        SimulationResult r;
+        for (auto& e : r.estimates)
+            e.mean = 1.0, e.error = 0.1, e.effective_samples = 10, e.samples = 100;
+        r.strain = 0.3;
+        store.markDone(pending, r, 1.0, 1.0);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks WHERE cpu_s IS NULL"), 2);
+        EXPECT_TRUE(store.recentFinishedTaskTimes(5).empty());
+        EXPECT_EQ(listProcesses(store).size(), 1u);
     }
     { ResultStore fresh = ResultStore::openForWriting(dir / "new.sqlite"); }
     sql::Database a(dir / "old.sqlite", sql::Database::Mode::ReadOnly),

@@ -245,6 +245,51 @@ TEST(ResultStore, InterruptedTasksReturnToPending) {
     EXPECT_DOUBLE_EQ(*store.campaignTasks(c)[0].wall_s, 4.0);
 }
 
+// CPU time adds up over a task's segments like wall time; one segment without it (not measured,
+// or run before schema 5) makes the task's CPU time unknown for good. The ETA's rate reads the
+// most recent finished tasks with a CPU time, a given number per law.
+TEST(ResultStore, CpuTimeAddsUpOverSegmentsAndIsUnknownOnceASegmentLacksIt) {
+    const fs::path db = test::freshStoreDir("cpu") / "c.sqlite";
+    ResultStore store = ResultStore::openForWriting(db);
+    const auto c = store.upsertCampaign("one", "one.toml", "text", "hash");
+    const auto t = store.addTask(c, spec("k1", 0.63, 1e-2));
+    const auto u = store.addTask(c, spec("k2", 0.64, 1e-2));
+    const auto w = store.addTask(c, spec("k3", 0.65, 1e-2));
+    auto cpu = [&](std::int64_t id) {
+        auto st = store.database().prepare("SELECT cpu_s FROM tasks WHERE id = ?");
+        st.bind(1, id);
+        EXPECT_TRUE(st.step());
+        return st.isNull(0) ? std::optional<double>() : std::optional<double>(st.getDouble(0));
+    };
+    store.markRunning(t, "host", "v1");
+    store.markInterrupted(t, 2.5, 2.0);
+    store.markRunning(t, "host", "v1");
+    store.markDone(t, fakeResult(0.003, 0.0125), 1.5, 1.25);
+    EXPECT_EQ(cpu(t), std::optional<double>(3.25));
+    store.markRunning(u, "host", "v1");
+    store.markInterrupted(u, 2.5); // not measured
+    store.markRunning(u, "host", "v1");
+    store.markDone(u, fakeResult(0.003, 0.0125), 1.5, 1.25);
+    EXPECT_EQ(cpu(u), std::nullopt);
+    EXPECT_DOUBLE_EQ(*store.campaignTasks(c)[1].wall_s, 4.0);
+    store.markRunning(w, "host", "v1");
+    store.markFailed(w, "blew up", 1.0, 0.5);
+    EXPECT_EQ(cpu(w), std::optional<double>(0.5));
+
+    // The rates' tasks: done with a CPU time, newest first, at most per_law of each law.
+    store.database().exec("UPDATE tasks SET status = 'done', cpu_s = 1.0, finished_at = "
+                          "'2999-01-01T00:00:00Z' WHERE id = " +
+                          std::to_string(w));
+    const auto two = store.recentFinishedTaskTimes(2);
+    ASSERT_EQ(two.size(), 2u);
+    EXPECT_EQ(two[0].cpu_s, 1.0); // w, finished last
+    EXPECT_EQ(two[1].cpu_s, 3.25);
+    EXPECT_EQ(two[1].law, "linear");
+    EXPECT_DOUBLE_EQ(two[1].cost, store.campaignTasks(c)[0].spec.cost);
+    ASSERT_EQ(store.recentFinishedTaskTimes(1).size(), 1u);
+    EXPECT_EQ(store.recentFinishedTaskTimes(1)[0].cpu_s, 1.0);
+}
+
 TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
     const fs::path db = test::freshStoreDir("lock") / "c.sqlite";
     ResultStore first = ResultStore::openForWriting(db);
@@ -356,11 +401,11 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
     }
     {
         ResultStore store = ResultStore::openForWriting(old_db);
-        // through 2 (constant pressure) and 3 (processes) to 4 (their machine)
-        EXPECT_EQ(store.schemaVersion(), 4);
+        // through 2 (constant pressure), 3 (processes) and 4 (their machine) to 5 (CPU times)
+        EXPECT_EQ(store.schemaVersion(), 5);
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 4);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 4);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 5);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 5);
         EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         // every v1 column in its place, the new ones appended
         std::vector<std::string> expected = v1_columns;
