@@ -76,6 +76,11 @@ if ((background == 1)); then
   fi
   bin="$(pwd)/campaigns/logs/jamsweep-$(git rev-parse --short HEAD 2>/dev/null || echo build)"
   cp "$j" "$bin" # a rebuild must not replace the binary under running campaigns
+  # Copies of earlier builds that no process runs any more go (2 MB each).
+  for old in campaigns/logs/jamsweep-*; do
+    [[ "$(pwd)/$old" == "$bin" ]] && continue
+    pgrep -f -- "$(pwd)/$old " > /dev/null || rm -f -- "$old"
+  done
   log=campaigns/logs/reproduce-paper.log
   echo "=== $(date -u +%Y-%m-%dT%H:%M:%SZ) run with $bin --threads $threads: ${open[*]}" >> "$log"
   # Every descriptor of the background process, the subshell's included, goes to the log or to
