@@ -22,6 +22,14 @@ if(JAMSWEEP_HAVE_MPI)
 endif()
 add_dependencies(cli_tests jamsweep)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+# All of them once more against the front end built without the MPI backend (one CTest entry,
+# which runs them in one process; tests/cli/RunBinary.hpp reads the variables).
+if(JAMSWEEP_HAVE_MPI)
+    add_dependencies(cli_tests jamsweep_nompi)
+    add_test(NAME nompi.CliTests COMMAND cli_tests)
+    set_tests_properties(nompi.CliTests PROPERTIES ENVIRONMENT
+        "JAMSWEEP_TEST_BINARY=$<TARGET_FILE:jamsweep_nompi>;JAMSWEEP_TEST_WITHOUT_MPI=1")
+endif()
 
 add_executable(sweep_campaign_tests sweep/CampaignTest.cpp sweep/FarmMessageTest.cpp
     sweep/ProgressTest.cpp sweep/SchedulerTest.cpp sweep/TaskOrderTest.cpp)
@@ -49,7 +57,7 @@ gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE
 # The MPI backend under Open MPI's mpirun on this machine (a coordinator and two workers).
 if(JAMSWEEP_HAVE_MPI)
     add_executable(sweep_mpi_tests sweep/MpiFarmTest.cpp)
-    target_link_libraries(sweep_mpi_tests PRIVATE jamsweep_sweep GTest::gtest_main)
+    target_link_libraries(sweep_mpi_tests PRIVATE jamsweep_sweep_mpi GTest::gtest_main)
     target_compile_definitions(sweep_mpi_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>"
         JAMSWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     add_dependencies(sweep_mpi_tests jamsweep)
@@ -85,3 +93,14 @@ target_compile_definitions(cli_analysis_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_
 target_include_directories(cli_analysis_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(cli_analysis_tests jamsweep)
 gtest_discover_tests(cli_analysis_tests DISCOVERY_TIMEOUT 60)
+
+# The tests outside engine/ drive the libraries (built -O3) and the binary, so their own code
+# needs no optimization: -O1 compiles it in about 60% of the time (gtest's and the helpers'
+# templates). engine_tests keeps -O3: it instantiates the pair loop and the laws itself.
+foreach(t cli_tests sweep_campaign_tests store_runfile_tests store_tests sweep_tests
+          analysis_tests cli_analysis_tests)
+    target_compile_options(${t} PRIVATE -O1)
+endforeach()
+if(JAMSWEEP_HAVE_MPI)
+    target_compile_options(sweep_mpi_tests PRIVATE -O1)
+endif()

@@ -129,12 +129,12 @@ TEST(RunCommand, MpiWithoutWorkersOrWithoutMpiIsRefused) {
     std::ofstream(d / "small.toml") << kSmall;
     const Outcome o = sh("run " + (d / "small.toml").string() + " --mpi");
     EXPECT_EQ(o.exit_code, 2) << o.out;
-#ifdef JAMSWEEP_TEST_HAVE_MPI
-    EXPECT_NE(o.out.find("at least 2 ranks"), std::string::npos) << o.out;
-#else
-    EXPECT_NE(o.out.find("built without MPI"), std::string::npos) << o.out;
-    EXPECT_EQ(lines(o.out), 1) << o.out;
-#endif
+    if (jamsweep::test::binaryHasMpi()) {
+        EXPECT_NE(o.out.find("at least 2 ranks"), std::string::npos) << o.out;
+    } else {
+        EXPECT_NE(o.out.find("built without MPI"), std::string::npos) << o.out;
+        EXPECT_EQ(lines(o.out), 1) << o.out;
+    }
     EXPECT_FALSE(fs::exists(d / "small.sqlite"));
 }
 

@@ -2,6 +2,7 @@
 // Runs the built jamsweep binary as a user would, capturing its output and exit code.
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -16,8 +17,27 @@ struct Outcome {
     std::string out; // stdout and stderr together
 };
 
+// The binary under test: the build's jamsweep, or $JAMSWEEP_TEST_BINARY (CTest's nompi.CliTests
+// runs these tests against the front end built without the MPI backend).
+inline std::string jamsweepBinary() {
+    const char* b = std::getenv("JAMSWEEP_TEST_BINARY");
+    return b && *b ? std::string(b) : std::string(JAMSWEEP_BINARY);
+}
+
+// Whether that binary has the MPI backend: the build's has it with JAMSWEEP_TEST_HAVE_MPI, unless
+// $JAMSWEEP_TEST_WITHOUT_MPI says the binary under test lacks it.
+inline bool binaryHasMpi() {
+    const char* without = std::getenv("JAMSWEEP_TEST_WITHOUT_MPI");
+    if (without && std::string(without) == "1") return false;
+#ifdef JAMSWEEP_TEST_HAVE_MPI
+    return true;
+#else
+    return false;
+#endif
+}
+
 inline Outcome runJamsweep(const std::string& args) {
-    const std::string cmd = std::string(JAMSWEEP_BINARY) + " " + args + " 2>&1";
+    const std::string cmd = jamsweepBinary() + " " + args + " 2>&1";
     Outcome o;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return o;

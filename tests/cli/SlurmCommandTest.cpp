@@ -54,7 +54,7 @@ TEST(SlurmCommand, WritesAnSbatchScriptThatRunsTheMpiBackend) {
     EXPECT_NE(s.find("--ntasks=\"$((SLURM_JOB_NUM_NODES + 1))\""), std::string::npos) << s;
     EXPECT_NE(s.find(" run '" + fs::absolute(d / "c.toml").string() + "' --mpi"), std::string::npos)
         << s;
-    EXPECT_NE(s.find(JAMSWEEP_BINARY), std::string::npos) << s;
+    EXPECT_NE(s.find(jamsweep::test::jamsweepBinary()), std::string::npos) << s;
     EXPECT_EQ(std::system(("bash -n '" + script.string() + "'").c_str()), 0) << s;
 }
 
