@@ -7,8 +7,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O3 for every real build; CI's second, non-MPI build uses -O1 to compile faster (it only runs the
-# command-line tests, on tiny systems).
+# -O3 for the libraries of every Release build (the front end and most tests build at -O1 in
+# Release: cli/ and tests/CMakeLists.txt).
 set(JAMSWEEP_OPTIMIZATION "-O3" CACHE STRING "Optimization flag of Release builds")
 set(CMAKE_CXX_FLAGS_RELEASE "${JAMSWEEP_OPTIMIZATION} -DNDEBUG")
 add_compile_options(-Wall -Wextra)

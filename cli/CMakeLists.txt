@@ -25,6 +25,6 @@ endif()
 # header-only templates compile in 99 s instead of 169 s (all of cli/, 2 cores).
 foreach(t jamsweep_cli jamsweep jamsweep_nompi)
     if(TARGET ${t})
-        target_compile_options(${t} PRIVATE -O1)
+        target_compile_options(${t} PRIVATE $<$<CONFIG:Release>:-O1>)
     endif()
 endforeach()

@@ -51,7 +51,8 @@ std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores) {
 
 // Seconds to run `remaining_cost` on `cores`: at its law's CPU-time rate, else (marked `wall`)
 // at the wall-time rate of the finished tasks of its law in the databases given, too long if
-// they shared their cores.
+// they shared their cores. The CPU rate reads the tasks table (a task in no campaign any more
+// counts); the wall rate the campaigns' rows (a task two campaigns share counts twice).
 struct Eta {
     std::optional<double> seconds;
     bool wall = false;

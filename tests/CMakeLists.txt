@@ -57,7 +57,7 @@ gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE
 # The MPI backend under Open MPI's mpirun on this machine (a coordinator and two workers).
 if(JAMSWEEP_HAVE_MPI)
     add_executable(sweep_mpi_tests sweep/MpiFarmTest.cpp)
-    target_link_libraries(sweep_mpi_tests PRIVATE jamsweep_sweep_mpi GTest::gtest_main)
+    target_link_libraries(sweep_mpi_tests PRIVATE jamsweep_sweep GTest::gtest_main)
     target_compile_definitions(sweep_mpi_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>"
         JAMSWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     add_dependencies(sweep_mpi_tests jamsweep)
@@ -99,8 +99,8 @@ gtest_discover_tests(cli_analysis_tests DISCOVERY_TIMEOUT 60)
 # templates). engine_tests keeps -O3: it instantiates the pair loop and the laws itself.
 foreach(t cli_tests sweep_campaign_tests store_runfile_tests store_tests sweep_tests
           analysis_tests cli_analysis_tests)
-    target_compile_options(${t} PRIVATE -O1)
+    target_compile_options(${t} PRIVATE $<$<CONFIG:Release>:-O1>)
 endforeach()
 if(JAMSWEEP_HAVE_MPI)
-    target_compile_options(sweep_mpi_tests PRIVATE -O1)
+    target_compile_options(sweep_mpi_tests PRIVATE $<$<CONFIG:Release>:-O1>)
 endif()

@@ -601,6 +601,13 @@ TEST(RunCommand, AFailedTaskAnotherCampaignRetriesIsNotAFailureOfTheRun) {
                             "retried under another campaign's max_attempts"),
               std::string::npos)
         << both.out;
+    // The other way round b retries it before a sees it: a runs it as its own open task.
+    failTheTask();
+    const Outcome reversed = sh("run " + b + " " + a + " --db " + db + " --threads 1");
+    EXPECT_EQ(reversed.exit_code, 0) << reversed.out;
+    EXPECT_NE(reversed.out.find("campaign a: 1 tasks, 0 done, 0 failed for good, 1 to run"),
+              std::string::npos)
+        << reversed.out;
     jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(db);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks WHERE status = 'done'"), 1);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 1);
