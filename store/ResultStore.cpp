@@ -460,7 +460,10 @@ int ResultStore::unlinkTasksNotIn(std::int64_t campaign_id, const std::vector<st
 
 int ResultStore::resetInterrupted() {
     sql::Transaction tx(*m_db);
-    m_db->exec("UPDATE tasks SET status = 'pending' WHERE status = 'running'");
+    // The dead process's last segment was never recorded: the task's CPU time is unknown from
+    // now on (a non-NULL wall_s with a NULL cpu_s keeps it so, see kAddCpuSql).
+    m_db->exec("UPDATE tasks SET status = 'pending', wall_s = coalesce(wall_s, 0), cpu_s = NULL "
+               "WHERE status = 'running'");
     const int n = m_db->changes();
     tx.commit();
     return n;

@@ -272,6 +272,14 @@ TEST(ResultStore, CpuTimeAddsUpOverSegmentsAndIsUnknownOnceASegmentLacksIt) {
     store.markDone(u, fakeResult(0.003, 0.0125), 1.5, 1.25);
     EXPECT_EQ(cpu(u), std::nullopt);
     EXPECT_DOUBLE_EQ(*store.campaignTasks(c)[1].wall_s, 4.0);
+    // A process killed in its first segment (reset by the next writer) leaves it unknown too.
+    const auto k = store.addTask(c, spec("k4", 0.66, 1e-2));
+    store.markRunning(k, "host", "v1");
+    EXPECT_EQ(store.resetInterrupted(), 1);
+    store.markRunning(k, "host", "v1");
+    store.markDone(k, fakeResult(0.003, 0.0125), 1.5, 1.25);
+    EXPECT_EQ(cpu(k), std::nullopt);
+    store.database().exec("UPDATE tasks SET status = 'pending' WHERE id = " + std::to_string(k));
     store.markRunning(w, "host", "v1");
     store.markFailed(w, "blew up", 1.0, 0.5);
     EXPECT_EQ(cpu(w), std::optional<double>(0.5));
