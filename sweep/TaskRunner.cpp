@@ -25,9 +25,11 @@ double threadCpuSeconds() {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Steps per chunk: about a tenth of a second of work, so a stop request is seen quickly.
+// Steps per chunk: 5e5 particle-steps, 0.02 to 0.1 s of work on the machines we ran, so a stop
+// request is seen quickly and a task of a second checkpoints several times (a chunk costs a clock
+// read and the stop flag: nothing measurable).
 std::uint64_t chunkSteps(const SimulationConfig& c) {
-    return std::max<std::uint64_t>(1, 2'000'000 / std::max<std::size_t>(c.n, 1));
+    return std::max<std::uint64_t>(1, 500'000 / std::max<std::size_t>(c.n, 1));
 }
 
 } // namespace

@@ -1,4 +1,7 @@
 include(GoogleTest)
+# Every test binary links this: it removes the binary's directories under /tmp once its tests pass.
+add_library(jamsweep_test_cleanup OBJECT TempDirCleanup.cpp)
+target_link_libraries(jamsweep_test_cleanup PRIVATE GTest::gtest)
 add_executable(engine_tests
     engine/BlockingAccumulatorTest.cpp
     engine/ConservationTest.cpp
@@ -101,6 +104,14 @@ foreach(t cli_tests sweep_campaign_tests store_runfile_tests store_tests sweep_t
           analysis_tests cli_analysis_tests)
     target_compile_options(${t} PRIVATE $<$<CONFIG:Release>:-O1>)
 endforeach()
+target_compile_options(jamsweep_test_cleanup PRIVATE $<$<CONFIG:Release>:-O1>)
 if(JAMSWEEP_HAVE_MPI)
     target_compile_options(sweep_mpi_tests PRIVATE $<$<CONFIG:Release>:-O1>)
+endif()
+foreach(t engine_tests cli_tests sweep_campaign_tests store_runfile_tests store_tests sweep_tests
+          analysis_tests cli_analysis_tests)
+    target_link_libraries(${t} PRIVATE jamsweep_test_cleanup)
+endforeach()
+if(JAMSWEEP_HAVE_MPI)
+    target_link_libraries(sweep_mpi_tests PRIVATE jamsweep_test_cleanup)
 endif()

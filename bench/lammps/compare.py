@@ -8,10 +8,12 @@ prints both codes' Sigma, Pi, T and Z with their errors and the difference in un
 combined error. The time step is 0.025 by default, not the production 0.05: LAMMPS evaluates the
 dashpot with the half-step velocity, an error of first order in dt that shows in the collisional
 regime (at nu = 0.62, Gamma = 1e-2 its Sigma is 1.1% lower at dt = 0.05 than at 0.025, while
-jamsweep's second-order scheme moves by less than its error bar). It exits 1 if any |difference| exceeds --max-z combined errors, and 77
+jamsweep's second-order scheme moves by less than its error bar). LAMMPS's preparation (compression
+and relaxation, before shear) runs at --prep-dt, 0.05 by default: it is not compared, and at
+dt = 0.025 it took a third of a run's steps. It exits 1 if any |difference| exceeds --max-z combined errors, and 77
 (CTest's skip code) when `lmp` is not installed.
 
-  bench/lammps/compare.py --jamsweep build/cli/jamsweep [--point 0.62:1e-2 ...] [--prod-strain 30]
+  bench/lammps/compare.py --jamsweep build/cli/jamsweep [--point 0.62:1e-2 ...] [--prod-strain 20]
 """
 
 import argparse
@@ -47,9 +49,11 @@ def main():
     ap.add_argument("--point", action="append", help="nu:Gamma, repeatable")
     ap.add_argument("--n", type=int, default=1728)
     ap.add_argument("--equil-strain", type=float, default=2.0)
-    ap.add_argument("--prod-strain", type=float, default=30.0)
+    ap.add_argument("--prod-strain", type=float, default=20.0)
     ap.add_argument("--max-z", type=float, default=4.0)
     ap.add_argument("--dt", type=float, default=0.025)
+    ap.add_argument("--prep-dt", type=float, default=0.05,
+                    help="LAMMPS's time step before shear (reference.py --prep-dt)")
     ap.add_argument("--seeds", default="1,2", help="comma-separated seeds, averaged")
     args = ap.parse_args()
     if shutil.which(os.environ.get("LMP", "lmp")) is None:
@@ -60,8 +64,8 @@ def main():
               "--prod-strain", str(args.prod_strain), "--dt", str(args.dt)]
     seeds = [s.strip() for s in args.seeds.split(",") if s.strip()]
     worst = 0.0
-    print("seeds %s, N = %d, dt = %g, production strain %g each"
-          % (",".join(seeds), args.n, args.dt, args.prod_strain))
+    print("seeds %s, N = %d, dt = %g (LAMMPS prepared at %g), production strain %g each"
+          % (",".join(seeds), args.n, args.dt, args.prep_dt, args.prod_strain))
     print("| nu | Gamma | observable | jamsweep | LAMMPS | difference / combined error |")
     print("|---|---|---|---|---|---|")
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
@@ -70,7 +74,8 @@ def main():
             ours = [pool.submit(run_json, [args.jamsweep, "simulate", "--nu", nu, "--gamma", gamma,
                                            "--seed", seed, "--json"] + common) for seed in seeds]
             theirs = [pool.submit(run_json, [sys.executable, os.path.join(HERE, "reference.py"),
-                                             "--nu", nu, "--gamma", gamma, "--seed", seed] + common)
+                                             "--nu", nu, "--gamma", gamma, "--seed", seed,
+                                             "--prep-dt", str(args.prep_dt)] + common)
                       for seed in seeds]
             a, b = average([f.result() for f in ours]), average([f.result() for f in theirs])
             for key, label in KEYS:

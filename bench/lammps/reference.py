@@ -106,6 +106,10 @@ def main():
     ap.add_argument("--n", type=int, default=1728, help="particles (multiple of 4)")
     ap.add_argument("--eta", type=float, default=1.0, help="normal damping eta")
     ap.add_argument("--dt", type=float, default=0.05)
+    ap.add_argument("--prep-dt", type=float, default=0.05,
+                    help="time step of the compression and relaxation before shear (default "
+                         "0.05: the preparation is not compared, and it took a third of a run's "
+                         "steps at dt = 0.025)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--equil-strain", type=float, default=2.0)
     ap.add_argument("--prod-strain", type=float, default=5.0)
@@ -124,8 +128,8 @@ def main():
         die("LAMMPS executable '%s' not found on PATH" % a.lmp)
     if a.n <= 0 or a.n % 4:
         die("--n must be a positive multiple of 4")
-    if a.gamma <= 0 or a.dt <= 0 or a.seed < 1:
-        die("--gamma and --dt must be > 0 and --seed >= 1")
+    if a.gamma <= 0 or a.dt <= 0 or a.prep_dt <= 0 or a.seed < 1:
+        die("--gamma, --dt and --prep-dt must be > 0 and --seed >= 1")
 
     nprod = int(round(a.prod_strain / (a.gamma * a.dt)))
     neq = int(round(a.equil_strain / (a.gamma * a.dt)))
@@ -138,7 +142,7 @@ def main():
 
     lvars = {
         "libdir": HERE, "n": a.n, "nu": repr(a.nu), "gamma": repr(a.gamma),
-        "eta": repr(a.eta), "dt": repr(a.dt), "seed": a.seed,
+        "eta": repr(a.eta), "dt": repr(a.dt), "prep_dt": repr(a.prep_dt), "seed": a.seed,
         "equil_strain": repr(a.equil_strain), "prod_strain": repr(a.prod_strain),
         "sample_every": every, "out": "series.dat",
         "limit_damping": 1 if a.limit_damping else 0,

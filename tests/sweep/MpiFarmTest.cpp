@@ -54,16 +54,16 @@ pi = [0.02, 0.01]
 gamma = [3e-2, 1e-2]
 )toml";
 
-// Eight tasks of one to two seconds each on one core, checkpointing often: the faults. The
-// signals are sent on the first checkpoint, so about 0.1 s into the first tasks.
+// Eight tasks of 0.4 to 1 s each on one core here, checkpointing often: the faults. The signals
+// are sent on the first checkpoint, so about 0.1 s into the first tasks.
 const char* kFaults = R"toml(
 [campaign]
 name = "mpi-faults"
 [model]
-n = 500
+n = 256
 [run]
-equilibrate_strain = 0.5
-production_strain = 3.0
+equilibrate_strain = 0.3
+production_strain = 1.5
 seeds = [1, 2]
 checkpoint_interval_s = 0.1
 [grid]

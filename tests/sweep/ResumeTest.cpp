@@ -24,16 +24,16 @@ using test::waitExit;
 
 namespace {
 
-// Twelve tasks of 0.1 to 0.5 s each on one core here, checkpointing every 0.02 s, so that even on
-// a machine several times faster a task is caught between checkpoints.
+// Twelve tasks of 0.2 to 1 s each on one core here (6 CPU-s in all), checkpointing every 0.02 s,
+// so that even on a machine several times faster a task is caught between checkpoints.
 const char* kCampaign = R"toml(
 [campaign]
 name = "resume-test"
 [model]
-n = 500
+n = 256
 [run]
-equilibrate_strain = 0.5
-production_strain = 3.0
+equilibrate_strain = 0.3
+production_strain = 1.5
 seeds = [1, 2]
 checkpoint_interval_s = 0.02
 [grid]
