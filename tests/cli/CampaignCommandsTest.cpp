@@ -409,6 +409,88 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     EXPECT_NE(bad.out.find("missing.sqlite"), std::string::npos) << bad.out;
 }
 
+// The CPU-time rate pools the databases given: the 20 latest finished tasks of the law in any of
+// them, so a campaign whose own finished tasks are old and slow gets the newer rate another
+// database measured. The total row is the sum of the rows: marked * when an open row's ETA is at
+// the wall-time rate, and "?" when an open row has no rate at all.
+TEST(StatusCommand, TheRateIsPooledOverTheDatabasesAndTheTotalCarriesTheMarks) {
+    const fs::path d = freshDir("status-pooled");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "b.sqlite");
+    const std::string a = (d / "a.sqlite").string(), b = (d / "b.sqlite").string();
+    double left = 0;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "b.sqlite");
+        jamsweep::sql::Database& sq = store.database();
+        auto st = sq.prepare("SELECT cost FROM tasks WHERE id = 1");
+        ASSERT_TRUE(st.step());
+        left = st.getDouble(0);
+        // b: task 1 pending, the other three finished long ago at a rate 1e4 times slower.
+        sq.exec("UPDATE tasks SET status = 'pending' WHERE id = 1;"
+                "UPDATE tasks SET cpu_s = cost * 1e4, finished_at = '2026-01-01T00:00:00Z' "
+                "WHERE id > 1");
+    }
+    {
+        // a: its four finished tasks as old and slow, and 20 newer ones (in no campaign) that ran
+        // `left` particle-steps in 7200 CPU-s each.
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "a.sqlite");
+        store.database().exec(
+            "UPDATE tasks SET cpu_s = cost * 1e4, finished_at = '2026-01-01T00:00:00Z';"
+            "WITH RECURSIVE k(v) AS (SELECT 1 UNION ALL SELECT v + 1 FROM k WHERE v < 20) "
+            "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, "
+            "production_strain, nu, gamma, seed, status, attempts, cost, run_file, created_at, "
+            "finished_at, wall_s, cpu_s) SELECT t.key || ';copy=' || v, t.hash || v, t.law, t.n, "
+            "t.eta, t.dt, t.skin, t.equilibrate_strain, t.production_strain, t.nu, t.gamma, "
+            "t.seed, 'done', 1, t.cost, t.run_file, t.created_at, '2026-06-01T00:00:00Z', 1.0, "
+            "7200.0 FROM k, tasks t WHERE t.id = 1");
+    }
+    char printed[32];
+    std::snprintf(printed, sizeof printed, "%.2e", left);
+    const std::string left_re =
+        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const Outcome o = sh("status " + a + " " + b + " --threads 1");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_TRUE(std::regex_search(o.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +2h00m\n")))
+        << o.out;
+    EXPECT_TRUE(std::regex_search(o.out, std::regex("total +1 +0 +7 +0 +" + left_re + " +2h00m\n")))
+        << o.out;
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "linear %.3g (20 tasks)", left / 7200.0);
+    EXPECT_NE(o.out.find(rate), std::string::npos) << o.out;
+    // b alone has only its own slow tasks: 1e4 times longer.
+    EXPECT_EQ(sh("status " + b + " --threads 1").out.find("2h00m"), std::string::npos);
+
+    // b's campaign as Hertz, whose finished tasks have a wall time but no CPU time: its row and
+    // the total at the wall-time rate, marked.
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "b.sqlite");
+        store.database().exec("UPDATE tasks SET law = 'hertz', cpu_s = NULL; UPDATE tasks SET "
+                              "wall_s = cost * 3600 / " +
+                              std::to_string(left) + " WHERE id > 1");
+    }
+    const Outcome w = sh("status " + a + " " + b + " --threads 1");
+    ASSERT_EQ(w.exit_code, 0) << w.out;
+    EXPECT_TRUE(
+        std::regex_search(w.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +1h00m\\*\n")))
+        << w.out;
+    EXPECT_TRUE(
+        std::regex_search(w.out, std::regex("total +1 +0 +7 +0 +" + left_re + " +1h00m\\*\n")))
+        << w.out;
+    EXPECT_NE(w.out.find("* at the wall-time rate"), std::string::npos) << w.out;
+
+    // Nor a wall time: no rate for Hertz, so neither that row nor the total has an ETA.
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "b.sqlite");
+        store.database().exec("UPDATE tasks SET wall_s = NULL");
+    }
+    const Outcome q = sh("status " + a + " " + b + " --threads 1");
+    ASSERT_EQ(q.exit_code, 0) << q.out;
+    EXPECT_TRUE(std::regex_search(q.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +\\?\n")))
+        << q.out;
+    EXPECT_TRUE(std::regex_search(q.out, std::regex("total +1 +0 +7 +0 +" + left_re + " +\\?\n")))
+        << q.out;
+}
+
 // A constant-pressure campaign in the same database as a constant-volume one: query shows both,
 // with the measured nu and its error for the constant-pressure tasks, and status counts both.
 TEST(QueryCommand, ConstantPressureResultsSitNextToConstantVolumeOnes) {
