@@ -244,7 +244,13 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
         }
         open_dbs += d->open.empty() ? 0 : 1;
     }
-    if (open_dbs == 0) return exit_code;
+    if (open_dbs == 0) {
+        // Nothing to run, and exit 3: say why, so the code is not a puzzle.
+        if (exit_code == 3)
+            std::printf("nothing to run: the tasks left have failed for good (their errors: "
+                        "jamsweep status); --max-attempts N retries them\n");
+        return exit_code;
+    }
 
     ProcessInfo info;
     info.host = hostName();

@@ -694,3 +694,53 @@ TEST(RunCommand, AFailedTaskAnotherCampaignRetriesIsNotAFailureOfTheRun) {
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks WHERE status = 'done'"), 1);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 1);
 }
+
+// The retry fails too (its run file's path is taken by a directory, so the task cannot write it):
+// the task has then used the attempts of every campaign that holds it, and the run exits 3; a
+// later run has nothing left to try and exits 3 again, without running it.
+TEST(RunCommand, ARetryThatFailsAgainIsAFailureOfTheRun) {
+    const fs::path d = freshDir("retry-fails");
+    const std::string a = writeCampaign(d, "a", "5e-2", "max_attempts = 1\n"),
+                      b = writeCampaign(d, "b", "5e-2", "max_attempts = 2\n");
+    const std::string db = (d / "s.sqlite").string();
+    ASSERT_EQ(sh("run " + a + " " + b + " --db " + db + " --threads 1").exit_code, 0);
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(db);
+        store.database().exec(
+            "DELETE FROM task_results; UPDATE tasks SET status = 'failed', error = 'x';"
+            "INSERT INTO task_errors(task_id, attempt, error, at) SELECT id, 1, 'x', "
+            "'2026-12-16T00:00:00Z' FROM tasks");
+    }
+    std::vector<fs::path> run_files;
+    for (const auto& e : fs::directory_iterator(d / "s.runs"))
+        if (e.path().extension() == ".h5") run_files.push_back(e.path());
+    ASSERT_EQ(run_files.size(), 1u);
+    fs::remove(run_files[0]);
+    fs::create_directory(run_files[0]);
+    const Outcome again = sh("run " + a + " " + b + " --db " + db + " --threads 1");
+    EXPECT_EQ(again.exit_code, 3) << again.out;
+    EXPECT_NE(again.out.find("1 of its failed tasks retried under another campaign's "
+                             "max_attempts"),
+              std::string::npos)
+        << again.out;
+    EXPECT_NE(again.out.find(run_files[0].filename().string()), std::string::npos)
+        << "the error names the file: " << again.out;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(db);
+        EXPECT_EQ(store.database().queryInt(
+                      "SELECT count(*) FROM tasks WHERE status = 'failed' AND attempts = 2"),
+                  1);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_errors"), 2);
+        EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_results"), 0);
+    }
+    const Outcome later = sh("run " + a + " " + b + " --db " + db + " --threads 1");
+    EXPECT_EQ(later.exit_code, 3) << later.out;
+    EXPECT_NE(later.out.find("campaign b: 1 tasks, 0 done, 1 failed for good, 0 to run"),
+              std::string::npos)
+        << later.out;
+    EXPECT_NE(later.out.find("nothing to run: the tasks left have failed for good"),
+              std::string::npos)
+        << later.out;
+    jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(db);
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_errors"), 2) << "not run again";
+}
