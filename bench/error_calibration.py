@@ -40,7 +40,7 @@ def main():
     print(f"{k} seeds of: jamsweep simulate {' '.join(simulate)}")
     print(f"{'observable':12s} {'mean':>12s} {'scatter SD':>11s} {'RMS error':>11s} "
           f"{'ratio':>6s} {'± (from K)':>10s}")
-    for name in ("sigma", "pi", "temperature"):
+    for name in ("sigma", "pi", "temperature", "coordination"):
         means = [r[name] for r in runs]
         errors = [r[name + "_err"] for r in runs]
         mean = sum(means) / k
