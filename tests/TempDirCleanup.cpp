@@ -1,6 +1,7 @@
 // Linked into every test binary: once the binary's tests have run, it removes the directories they
 // made under the temporary directory (the helpers name them jamsweep-<...>-<pid>), unless a test
-// failed, when it keeps them and says where, for the post-mortem. Without it each run of the suite
+// failed, when it keeps them for the post-mortem as kept-jamsweep-<...>-<pid> (a name no later
+// test process that draws the same pid removes) and says where. Without it each run of the suite
 // left about 1000 directories behind (2.5 GB in /tmp after a week of sessions).
 #include <gtest/gtest.h>
 
@@ -31,10 +32,14 @@ public:
         }
         const bool passed = ::testing::UnitTest::GetInstance()->Passed();
         for (const fs::path& p : ours) {
-            if (passed)
+            if (passed) {
                 fs::remove_all(p, ec);
-            else
-                std::fprintf(stderr, "kept %s\n", p.string().c_str());
+                continue;
+            }
+            const fs::path kept = p.parent_path() / ("kept-" + p.filename().string());
+            fs::remove_all(kept, ec);
+            fs::rename(p, kept, ec);
+            std::fprintf(stderr, "kept %s\n", (ec ? p : kept).string().c_str());
         }
     }
 };
