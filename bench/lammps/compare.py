@@ -56,6 +56,9 @@ def main():
                     help="LAMMPS's time step before shear (reference.py --prep-dt)")
     ap.add_argument("--seeds", default="1,2", help="comma-separated seeds, averaged")
     args = ap.parse_args()
+    for name in ("dt", "prep_dt", "prod_strain"):
+        if not getattr(args, name) > 0:
+            ap.error("--%s must be > 0, got %g" % (name.replace("_", "-"), getattr(args, name)))
     if shutil.which(os.environ.get("LMP", "lmp")) is None:
         print("compare.py: lmp (Debian package lammps) is not installed: skipped")
         return 77

@@ -67,6 +67,24 @@ int lines(const std::string& s) {
     return jamsweep::test::lineCount(s);
 }
 
+// status prints the particle-steps left as %.2e; this is that text as a regex (the mantissa's
+// point and the exponent's sign literal).
+std::string particleStepsPattern(double cost) {
+    char printed[32];
+    std::snprintf(printed, sizeof printed, "%.2e", cost);
+    return std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+}
+
+// SQL: 20 finished copies of task 1 (in no campaign), each its cost in 7200 CPU-s, finished on
+// 2026-06-01, so later than tasks dated 2026-01-01 and earlier than any a run records today.
+const char* kTwentyNewerCopiesOfTask1 =
+    "WITH RECURSIVE k(v) AS (SELECT 1 UNION ALL SELECT v + 1 FROM k WHERE v < 20) "
+    "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, production_strain, "
+    "nu, gamma, seed, status, attempts, cost, run_file, created_at, finished_at, wall_s, cpu_s) "
+    "SELECT t.key || ';copy=' || v, t.hash || v, t.law, t.n, t.eta, t.dt, t.skin, "
+    "t.equilibrate_strain, t.production_strain, t.nu, t.gamma, t.seed, 'done', 1, t.cost, "
+    "t.run_file, t.created_at, '2026-06-01T00:00:00Z', 1.0, 7200.0 FROM k, tasks t WHERE t.id = 1";
+
 // A one-point-per-rate campaign of 256 particles at nu = 0.62; `run` is extra [run] lines.
 std::string writeCampaign(const fs::path& d, const std::string& name, const std::string& gammas,
                           const std::string& run = "") {
@@ -247,10 +265,7 @@ TEST(StatusCommand, FailedTasksThatWillBeRetriedCountAsLeft) {
         ASSERT_TRUE(st.step());
         retried = st.getDouble(0);
     }
-    char printed[32];
-    std::snprintf(printed, sizeof printed, "%.2e", retried);
-    const std::string expected_left =
-        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const std::string expected_left = particleStepsPattern(retried);
     const Outcome o = sh("status " + (d / "c.sqlite").string() + " --threads 1");
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_TRUE(std::regex_search(
@@ -278,22 +293,12 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
         left = st.getDouble(0);
         // Three old tasks at a rate 1e4 times slower, then 20 new ones (in no campaign) that
         // run `left` particle-steps in 7200 CPU-s each: the ETA of task 1 is 2 hours on 1 core.
-        sq.exec("UPDATE tasks SET status = 'pending' WHERE id = 1;"
-                "UPDATE tasks SET cpu_s = cost * 1e4, finished_at = '2026-01-01T00:00:00Z' "
-                "WHERE id > 1;"
-                "WITH RECURSIVE k(v) AS (SELECT 1 UNION ALL SELECT v + 1 FROM k WHERE v < 20) "
-                "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, "
-                "production_strain, nu, gamma, seed, status, attempts, cost, run_file, "
-                "created_at, finished_at, wall_s, cpu_s) SELECT t.key || ';copy=' || v, t.hash "
-                "|| v, t.law, t.n, t.eta, t.dt, t.skin, t.equilibrate_strain, "
-                "t.production_strain, t.nu, t.gamma, t.seed, 'done', 1, t.cost, t.run_file, "
-                "t.created_at, '2026-06-01T00:00:00Z', 1.0, 7200.0 FROM k, tasks t WHERE "
-                "t.id = 1");
+        sq.exec(std::string("UPDATE tasks SET status = 'pending' WHERE id = 1;"
+                            "UPDATE tasks SET cpu_s = cost * 1e4, finished_at = "
+                            "'2026-01-01T00:00:00Z' WHERE id > 1;") +
+                kTwentyNewerCopiesOfTask1);
     }
-    char printed[32];
-    std::snprintf(printed, sizeof printed, "%.2e", left);
-    const std::string left_re =
-        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const std::string left_re = particleStepsPattern(left);
     const Outcome o = sh("status " + db + " --threads 1");
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_TRUE(std::regex_search(o.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +2h00m\n")))
@@ -361,11 +366,7 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
                               "last_seen_at = '2026-12-14T02:00:00Z', ended_at = "
                               "'2026-12-14T02:00:00Z'");
     }
-    char printed[32];
-    std::snprintf(printed, sizeof printed, "%.2e", left);
-    // As a regex: the mantissa's point and the exponent's sign are literal.
-    const std::string expected_left =
-        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const std::string expected_left = particleStepsPattern(left);
     const std::string a = (d / "a.sqlite").string(), b = (d / "b.sqlite").string();
     const Outcome o = sh("status " + a + " " + b + " " + a + " --threads 1");
     ASSERT_EQ(o.exit_code, 0) << o.out;
@@ -434,20 +435,11 @@ TEST(StatusCommand, TheRateIsPooledOverTheDatabasesAndTheTotalCarriesTheMarks) {
         // a: its four finished tasks as old and slow, and 20 newer ones (in no campaign) that ran
         // `left` particle-steps in 7200 CPU-s each.
         jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "a.sqlite");
-        store.database().exec(
-            "UPDATE tasks SET cpu_s = cost * 1e4, finished_at = '2026-01-01T00:00:00Z';"
-            "WITH RECURSIVE k(v) AS (SELECT 1 UNION ALL SELECT v + 1 FROM k WHERE v < 20) "
-            "INSERT INTO tasks(key, hash, law, n, eta, dt, skin, equilibrate_strain, "
-            "production_strain, nu, gamma, seed, status, attempts, cost, run_file, created_at, "
-            "finished_at, wall_s, cpu_s) SELECT t.key || ';copy=' || v, t.hash || v, t.law, t.n, "
-            "t.eta, t.dt, t.skin, t.equilibrate_strain, t.production_strain, t.nu, t.gamma, "
-            "t.seed, 'done', 1, t.cost, t.run_file, t.created_at, '2026-06-01T00:00:00Z', 1.0, "
-            "7200.0 FROM k, tasks t WHERE t.id = 1");
+        store.database().exec(std::string("UPDATE tasks SET cpu_s = cost * 1e4, finished_at = "
+                                          "'2026-01-01T00:00:00Z';") +
+                              kTwentyNewerCopiesOfTask1);
     }
-    char printed[32];
-    std::snprintf(printed, sizeof printed, "%.2e", left);
-    const std::string left_re =
-        std::regex_replace(std::string(printed), std::regex("[.+]"), "\\$&");
+    const std::string left_re = particleStepsPattern(left);
     const Outcome o = sh("status " + a + " " + b + " --threads 1");
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_TRUE(std::regex_search(o.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +2h00m\n")))
