@@ -166,12 +166,14 @@ UPDATE meta SET value = '5' WHERE key = 'schema_version';
 PRAGMA user_version = 5;
 )sql";
 
-// Adds a segment's CPU time (parameter ?2) to tasks.cpu_s, which stays NULL (unknown) once a
-// segment was not measured: one before schema 5 left wall_s set and cpu_s NULL. Used in UPDATE
-// tasks, where wall_s and cpu_s are the values before the update.
-constexpr const char* kAddCpuSql =
-    "cpu_s = CASE WHEN ?2 IS NOT NULL AND (wall_s IS NULL OR cpu_s IS NOT NULL) "
-    "THEN coalesce(cpu_s, 0) + ?2 END";
+// The CPU time of the whole run carried over its checkpoints (parameter ?9) when the run file
+// knew it: it replaces the sum, which a killed segment left unknown. Else adds a segment's CPU
+// time (parameter ?2) to tasks.cpu_s, which stays NULL (unknown) once a segment was not measured:
+// one before schema 5 left wall_s set and cpu_s NULL. Used in UPDATE tasks, where wall_s and
+// cpu_s are the values before the update.
+constexpr const char* kAddCpuSql = "cpu_s = CASE WHEN ?9 IS NOT NULL THEN ?9 "
+                                   "WHEN ?2 IS NOT NULL AND (wall_s IS NULL OR cpu_s IS NOT NULL) "
+                                   "THEN coalesce(cpu_s, 0) + ?2 END";
 
 // A v1 database opened read-only is not migrated: this connection-private view puts the v2
 // columns of the results view over it, with every task constant-volume.
@@ -491,7 +493,7 @@ void ResultStore::markRunning(std::int64_t task, const std::string& host,
 }
 
 void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double wall_s,
-                           std::optional<double> cpu_s) {
+                           std::optional<double> cpu_s, std::optional<double> run_cpu_s) {
     double gamma = 0.0;
     {
         auto g = m_db->prepare("SELECT gamma FROM tasks WHERE id = ?");
@@ -553,7 +555,7 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'done', error = NULL, "
                                         "finished_at = ?1, wall_s = coalesce(wall_s, 0) + ?3, ") +
                             kAddCpuSql + " WHERE id = ?4");
-    up.bind(1, utcNow()).bind(2, cpu_s).bind(3, wall_s).bind(4, task).run();
+    up.bind(1, utcNow()).bind(2, cpu_s).bind(3, wall_s).bind(4, task).bind(9, run_cpu_s).run();
     tx.commit();
 }
 
@@ -570,12 +572,13 @@ void ResultStore::markFailed(std::int64_t task, const std::string& error, double
     tx.commit();
 }
 
-void ResultStore::markInterrupted(std::int64_t task, double wall_s, std::optional<double> cpu_s) {
+void ResultStore::markInterrupted(std::int64_t task, double wall_s, std::optional<double> cpu_s,
+                                  std::optional<double> run_cpu_s) {
     sql::Transaction tx(*m_db);
     auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'pending', wall_s = "
                                         "coalesce(wall_s, 0) + ?1, ") +
                             kAddCpuSql + " WHERE id = ?3 AND status = 'running'");
-    up.bind(1, wall_s).bind(2, cpu_s).bind(3, task).run();
+    up.bind(1, wall_s).bind(2, cpu_s).bind(3, task).bind(9, run_cpu_s).run();
     tx.commit();
 }
 

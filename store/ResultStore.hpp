@@ -97,13 +97,17 @@ public:
     void markRunning(std::int64_t task, const std::string& host, const std::string& code_version);
     // wall_s: this process's time on the task, added to the task's total; cpu_s: the CPU time
     // its thread got meanwhile, added likewise. Not measured (nullopt), or a segment before
-    // schema 5, and the task's CPU time is unknown (NULL) from then on.
+    // schema 5, and the task's CPU time is unknown (NULL) from then on, unless run_cpu_s, the
+    // CPU time of the whole run as its checkpoints carried it, is given: it replaces the total
+    // (a killed process's segment after its last checkpoint is redone and not counted).
     void markDone(std::int64_t task, const SimulationResult& result, double wall_s,
-                  std::optional<double> cpu_s = std::nullopt);
+                  std::optional<double> cpu_s = std::nullopt,
+                  std::optional<double> run_cpu_s = std::nullopt);
     void markFailed(std::int64_t task, const std::string& error, double wall_s = 0.0,
                     std::optional<double> cpu_s = std::nullopt);
     void markInterrupted(std::int64_t task, double wall_s = 0.0,
-                         std::optional<double> cpu_s = std::nullopt);
+                         std::optional<double> cpu_s = std::nullopt,
+                         std::optional<double> run_cpu_s = std::nullopt);
     // The done tasks with a known CPU time, the `per_law` most recently finished of each law
     // (none before schema 5), newest first.
     std::vector<FinishedTaskTime> recentFinishedTaskTimes(int per_law);

@@ -179,6 +179,7 @@ FarmBytes encode(const OutcomeMessage& m) {
     Writer w;
     w.put(m.task_id).put(static_cast<std::int32_t>(o.kind)).put(o.error).put(o.wall_s).put(o.cpu_s);
     w.put(static_cast<std::uint8_t>(o.resumed)).put(o.resumed_from_version).put(o.resumed_step);
+    w.put(static_cast<std::uint8_t>(o.run_cpu_s.has_value())).put(o.run_cpu_s.value_or(0.0));
     putResult(w, o.result);
     return w.take();
 }
@@ -235,6 +236,9 @@ OutcomeMessage decodeOutcome(const FarmBytes& bytes) {
     o.resumed = r.get<std::uint8_t>() != 0;
     o.resumed_from_version = r.getString();
     o.resumed_step = r.get<std::uint64_t>();
+    const bool has_run_cpu = r.get<std::uint8_t>() != 0;
+    const double run_cpu = r.get<double>();
+    if (has_run_cpu) o.run_cpu_s = run_cpu;
     o.result = getResult(r);
     r.finish();
     return m;

@@ -31,7 +31,7 @@ void recordOutcome(ResultStore& store, std::int64_t task_id, const TaskOutcome& 
     report.resumed += o.resumed ? 1 : 0;
     switch (o.kind) {
     case TaskOutcome::Kind::Done:
-        store.markDone(task_id, o.result, o.wall_s, o.cpu_s);
+        store.markDone(task_id, o.result, o.wall_s, o.cpu_s, o.run_cpu_s);
         ++report.done;
         break;
     case TaskOutcome::Kind::Failed:
@@ -39,7 +39,7 @@ void recordOutcome(ResultStore& store, std::int64_t task_id, const TaskOutcome& 
         ++report.failed;
         break;
     case TaskOutcome::Kind::Interrupted:
-        store.markInterrupted(task_id, o.wall_s, o.cpu_s);
+        store.markInterrupted(task_id, o.wall_s, o.cpu_s, o.run_cpu_s);
         ++report.interrupted;
         break;
     }

@@ -65,6 +65,17 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
     const double cpu0 = threadCpuSeconds();
     TaskOutcome out;
     const RunParameters params = runParameters(spec, options.code_version);
+    // CPU time of the work since the run began, carried from checkpoint to checkpoint in the run
+    // file, so that a task whose process was killed still gets the CPU time of the work that
+    // counts (the segment after its last checkpoint is redone, and not counted). Unknown when the
+    // checkpoint it continues carries none (written before this attribute existed).
+    std::optional<double> carried_cpu = 0.0;
+    auto write = [&](const TimeSeries& series, const SimulationSnapshot& snap) {
+        RunParameters p = params;
+        if (carried_cpu)
+            p.set(std::string(kRunCpuAttribute), *carried_cpu + threadCpuSeconds() - cpu0);
+        RunFile::write(run_file, p, series, &snap);
+    };
     try {
         std::unique_ptr<Simulation> sim;
         TimeSeries series;
@@ -89,6 +100,10 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
                     series = std::move(contents.series);
                     out.resumed = true;
                     out.resumed_step = sim->step();
+                    const AttributeValue* cpu = contents.parameters.find(kRunCpuAttribute);
+                    carried_cpu = cpu && std::get_if<double>(cpu)
+                                      ? std::optional<double>(*std::get_if<double>(cpu))
+                                      : std::nullopt;
                     // Continuing another build's checkpoint is allowed (the physics is the same),
                     // but the result is then bitwise that of neither build alone: say so.
                     const AttributeValue* version = contents.parameters.find("code_version");
@@ -98,6 +113,7 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
                 }
             } catch (const Error&) {
                 sim.reset(); // unreadable: start again, the file is replaced atomically below
+                carried_cpu = 0.0;
             }
         }
         if (!sim) sim = std::make_unique<Simulation>(spec.config);
@@ -107,11 +123,11 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         auto last_checkpoint = Clock::now();
         while (!sim->finished()) {
             if (options.stop && options.stop->load(std::memory_order_relaxed)) {
-                const SimulationSnapshot snap = sim->snapshot();
-                RunFile::write(run_file, params, series, &snap);
+                write(series, sim->snapshot());
                 out.kind = TaskOutcome::Kind::Interrupted;
                 out.wall_s = seconds(Clock::now() - t0);
                 out.cpu_s = threadCpuSeconds() - cpu0;
+                if (carried_cpu) out.run_cpu_s = *carried_cpu + out.cpu_s;
                 return out;
             }
             sim->advance(chunk, sink);
@@ -120,15 +136,13 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
                                  total_strain);
             if (seconds(Clock::now() - last_checkpoint) >= options.checkpoint_interval_s &&
                 !sim->finished()) {
-                const SimulationSnapshot snap = sim->snapshot();
-                RunFile::write(run_file, params, series, &snap);
+                write(series, sim->snapshot());
                 last_checkpoint = Clock::now();
             }
         }
         // The final file keeps the end state as its checkpoint: if the process dies before the
         // database records the result, the rerun finds the task finished and only records it.
-        const SimulationSnapshot snap = sim->snapshot();
-        RunFile::write(run_file, params, series, &snap);
+        write(series, sim->snapshot());
         out.result = sim->result();
         out.kind = TaskOutcome::Kind::Done;
     } catch (const Error& e) {
@@ -140,6 +154,8 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
     }
     out.wall_s = seconds(Clock::now() - t0);
     out.cpu_s = threadCpuSeconds() - cpu0;
+    if (carried_cpu && out.kind == TaskOutcome::Kind::Done)
+        out.run_cpu_s = *carried_cpu + out.cpu_s;
     return out;
 }
 

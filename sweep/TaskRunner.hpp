@@ -5,7 +5,9 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "engine/Simulation.hpp"
 #include "store/ResultStore.hpp"
@@ -17,8 +19,11 @@ struct TaskOutcome {
     enum class Kind { Done, Failed, Interrupted } kind = Kind::Failed;
     SimulationResult result;
     std::string error;
-    double wall_s = 0.0;              // time spent in this process
-    double cpu_s = 0.0;               // CPU time its thread got meanwhile (<= wall_s if shared)
+    double wall_s = 0.0; // time spent in this process
+    double cpu_s = 0.0;  // CPU time its thread got meanwhile (<= wall_s if shared)
+    // CPU time of the whole run behind a Done or Interrupted outcome, this segment and those
+    // before it whose work its checkpoint kept; nullopt if that checkpoint did not carry it.
+    std::optional<double> run_cpu_s;
     bool resumed = false;             // continued from a checkpoint
     std::string resumed_from_version; // set when another build wrote that checkpoint
     std::uint64_t resumed_step = 0;
@@ -31,6 +36,9 @@ struct TaskRunOptions {
     // Called between chunks with the strain done and the total strain.
     std::function<void(double, double)> progress;
 };
+
+// The run file attribute that carries run_cpu_s from checkpoint to checkpoint.
+inline constexpr std::string_view kRunCpuAttribute = "run_cpu_s";
 
 RunParameters runParameters(const TaskSpec& spec, const std::string& code_version);
 

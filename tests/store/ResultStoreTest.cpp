@@ -246,7 +246,8 @@ TEST(ResultStore, InterruptedTasksReturnToPending) {
 }
 
 // CPU time adds up over a task's segments like wall time; one segment without it (not measured,
-// or run before schema 5) makes the task's CPU time unknown for good. The ETA's rate reads the
+// or run before schema 5) makes the task's CPU time unknown, unless the run's own CPU time, carried
+// over its checkpoints, comes with a later segment. The ETA's rate reads the
 // most recent finished tasks with a CPU time, a given number per law.
 TEST(ResultStore, CpuTimeAddsUpOverSegmentsAndIsUnknownOnceASegmentLacksIt) {
     const fs::path db = test::freshStoreDir("cpu") / "c.sqlite";
@@ -279,7 +280,18 @@ TEST(ResultStore, CpuTimeAddsUpOverSegmentsAndIsUnknownOnceASegmentLacksIt) {
     store.markRunning(k, "host", "v1");
     store.markDone(k, fakeResult(0.003, 0.0125), 1.5, 1.25);
     EXPECT_EQ(cpu(k), std::nullopt);
-    store.database().exec("UPDATE tasks SET status = 'pending' WHERE id = " + std::to_string(k));
+    // The run's CPU time carried over its checkpoints replaces the unknown total, and the sum.
+    const auto r = store.addTask(c, spec("k5", 0.67, 1e-2));
+    store.markRunning(r, "host", "v1");
+    EXPECT_EQ(store.resetInterrupted(), 1);
+    store.markRunning(r, "host", "v1");
+    store.markInterrupted(r, 3.0, 2.0, 6.5);
+    EXPECT_EQ(cpu(r), std::optional<double>(6.5));
+    store.markRunning(r, "host", "v1");
+    store.markDone(r, fakeResult(0.003, 0.0125), 1.5, 1.25, 7.75);
+    EXPECT_EQ(cpu(r), std::optional<double>(7.75));
+    store.database().exec("UPDATE tasks SET status = 'pending' WHERE id IN (" + std::to_string(k) +
+                          ", " + std::to_string(r) + ")");
     store.markRunning(w, "host", "v1");
     store.markFailed(w, "blew up", 1.0, 0.5);
     EXPECT_EQ(cpu(w), std::optional<double>(0.5));

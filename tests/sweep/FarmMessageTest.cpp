@@ -32,6 +32,7 @@ OutcomeMessage sampleOutcome() {
     o.error = std::string("with\0nul", 8);
     o.wall_s = 1.25;
     o.cpu_s = 0.75;
+    o.run_cpu_s = 1e4 / 3.0;
     o.resumed = true;
     o.resumed_from_version = "v0.1-3-gabc";
     o.resumed_step = 123456789012345ULL;
@@ -66,6 +67,11 @@ TEST(FarmMessage, OutcomeRoundTripsBitForBit) {
     EXPECT_EQ(b.outcome.error, a.outcome.error);
     EXPECT_TRUE(sameBits(b.outcome.wall_s, a.outcome.wall_s));
     EXPECT_TRUE(sameBits(b.outcome.cpu_s, a.outcome.cpu_s));
+    ASSERT_TRUE(b.outcome.run_cpu_s.has_value());
+    EXPECT_TRUE(sameBits(*b.outcome.run_cpu_s, *a.outcome.run_cpu_s));
+    OutcomeMessage unknown = a;
+    unknown.outcome.run_cpu_s.reset();
+    EXPECT_FALSE(decodeOutcome(encode(unknown)).outcome.run_cpu_s.has_value());
     EXPECT_EQ(b.outcome.resumed, a.outcome.resumed);
     EXPECT_EQ(b.outcome.resumed_from_version, a.outcome.resumed_from_version);
     EXPECT_EQ(b.outcome.resumed_step, a.outcome.resumed_step);

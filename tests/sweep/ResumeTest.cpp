@@ -125,6 +125,13 @@ TEST(Resume, KillNineAtSeveralMomentsThenRerunGivesIdenticalResults) {
         << "at least one task must continue from a checkpoint:\n"
         << log;
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
+    {
+        // The killed tasks' CPU time came back from their checkpoints: every task has one.
+        ResultStore store = ResultStore::openForReading(dir / "resume-test.sqlite");
+        EXPECT_EQ(store.database().queryInt(
+                      "SELECT count(*) FROM tasks WHERE cpu_s IS NULL OR NOT cpu_s > 0"),
+                  0);
+    }
     // a rerun of a finished campaign runs nothing
     EXPECT_EQ(runToEnd(dir), 0);
     expectBitwiseEqual(results(dir / "resume-test.sqlite"), ref);
