@@ -67,15 +67,20 @@ if(JAMSWEEP_HAVE_MPI)
     gtest_discover_tests(sweep_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
 
-# The independent code: jamsweep against LAMMPS (Debian's lammps) at two state points. Skipped
+# The independent code: jamsweep against LAMMPS (Debian's lammps) at two state points of each
+# contact law (the Hertz law at N = 500 and three seeds, to keep the suite's time down). Skipped
 # (exit 77) where lmp is not installed; scripts/test.sh installs it.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
     add_test(NAME engine.LammpsAgreement
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/lammps/compare.py
                 --jamsweep $<TARGET_FILE:jamsweep>)
-    set_tests_properties(engine.LammpsAgreement PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200
-        RUN_SERIAL TRUE)
+    add_test(NAME engine.LammpsAgreementHertz
+        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/lammps/compare.py
+                --jamsweep $<TARGET_FILE:jamsweep> --law hertz --n 500 --seeds 1,2,3
+                --prod-strain 10)
+    set_tests_properties(engine.LammpsAgreement engine.LammpsAgreementHertz PROPERTIES
+        SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
 endif()
 
 add_executable(analysis_tests

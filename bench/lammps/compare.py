@@ -3,7 +3,8 @@
 
 For each point it runs `jamsweep simulate --json` and `reference.py` (LAMMPS) side by side, one
 per core, for each seed (default 1 and 2: a single run is one draw, and Sigma, Pi and T fluctuate
-together, so one run can sit 3 combined errors away), averages each code over the seeds, and
+together, so one run can sit 3 combined errors away), averages each code over the seeds (the error
+of the average is the larger of the propagated blocking errors and the seeds' scatter), and
 prints both codes' Sigma, Pi, T and Z with their errors and the difference in units of the
 combined error. The time step is 0.025 by default, not the production 0.05: LAMMPS evaluates the
 dashpot with the half-step velocity, an error of first order in dt that shows in the collisional
@@ -13,7 +14,11 @@ and relaxation, before shear) runs at --prep-dt, 0.05 by default: it is not comp
 dt = 0.025 it took a third of a run's steps. It exits 1 if any |difference| exceeds --max-z combined errors, and 77
 (CTest's skip code) when `lmp` is not installed.
 
-  bench/lammps/compare.py --jamsweep build/cli/jamsweep [--point 0.62:1e-2 ...] [--prod-strain 20]
+  bench/lammps/compare.py --jamsweep build/cli/jamsweep [--law linear|hertz] [--point 0.62:1e-2 ...]
+                          [--n 1728] [--seeds 1,2] [--prod-strain 20]
+
+--law hertz compares the Hertz law with a constant dashpot (in.law.hertz maps it onto LAMMPS's
+granular hertz model, per pair of particle types).
 """
 
 import argparse
@@ -27,6 +32,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 KEYS = (("sigma", "Sigma"), ("pi", "Pi"), ("temperature", "T"), ("coordination", "Z"))
+# a dilute-ish and a dense point of each law's flow curves
+DEFAULT_POINTS = {"linear": ["0.62:1e-2", "0.66:1e-2"], "hertz": ["0.64:1e-2", "0.66:1e-2"]}
 
 
 def run_json(cmd):
@@ -35,11 +42,18 @@ def run_json(cmd):
 
 
 def average(runs):
-    """Mean over independent runs, with the error of the mean."""
-    out = {"particle_steps_per_s": sum(r["particle_steps_per_s"] for r in runs) / len(runs)}
+    """Mean over independent runs, with the error of the mean: the larger of the propagated
+    blocking errors and, with two or more runs, the standard error from their scatter (the rule
+    of jamsweep's analysis, docs/analysis.md: a single run's blocking error is a lower bound)."""
+    n = len(runs)
+    out = {"particle_steps_per_s": sum(r["particle_steps_per_s"] for r in runs) / n}
     for key, _ in KEYS:
-        out[key] = sum(r[key] for r in runs) / len(runs)
-        out[key + "_err"] = math.sqrt(sum(r[key + "_err"] ** 2 for r in runs)) / len(runs)
+        mean = sum(r[key] for r in runs) / n
+        err = math.sqrt(sum(r[key + "_err"] ** 2 for r in runs)) / n
+        if n >= 2:
+            scatter = math.sqrt(sum((r[key] - mean) ** 2 for r in runs) / (n - 1) / n)
+            err = max(err, scatter)
+        out[key], out[key + "_err"] = mean, err
     return out
 
 
@@ -47,6 +61,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--jamsweep", required=True)
     ap.add_argument("--point", action="append", help="nu:Gamma, repeatable")
+    ap.add_argument("--law", choices=("linear", "hertz"), default="linear")
     ap.add_argument("--n", type=int, default=1728)
     ap.add_argument("--equil-strain", type=float, default=2.0)
     ap.add_argument("--prod-strain", type=float, default=20.0)
@@ -62,13 +77,13 @@ def main():
     if shutil.which(os.environ.get("LMP", "lmp")) is None:
         print("compare.py: lmp (Debian package lammps) is not installed: skipped")
         return 77
-    points = args.point or ["0.62:1e-2", "0.66:1e-2"]
-    common = ["--n", str(args.n), "--equil-strain", str(args.equil_strain),
+    points = args.point or DEFAULT_POINTS[args.law]
+    common = ["--law", args.law, "--n", str(args.n), "--equil-strain", str(args.equil_strain),
               "--prod-strain", str(args.prod_strain), "--dt", str(args.dt)]
     seeds = [s.strip() for s in args.seeds.split(",") if s.strip()]
     worst = 0.0
-    print("seeds %s, N = %d, dt = %g (LAMMPS prepared at %g), production strain %g each"
-          % (",".join(seeds), args.n, args.dt, args.prep_dt, args.prod_strain))
+    print("law %s, seeds %s, N = %d, dt = %g (LAMMPS prepared at %g), production strain %g each"
+          % (args.law, ",".join(seeds), args.n, args.dt, args.prep_dt, args.prod_strain))
     print("| nu | Gamma | observable | jamsweep | LAMMPS | difference / combined error |")
     print("|---|---|---|---|---|---|")
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:

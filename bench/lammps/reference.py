@@ -105,6 +105,9 @@ def main():
     ap.add_argument("--gamma", type=float, required=True, help="shear rate")
     ap.add_argument("--n", type=int, default=1728, help="particles (multiple of 4)")
     ap.add_argument("--eta", type=float, default=1.0, help="normal damping eta")
+    ap.add_argument("--law", choices=("linear", "hertz"), default="linear",
+                    help="contact law: linear spring (gran/hooke) or Hertz with a constant "
+                         "dashpot (granular hertz, damping velocity; in.law.hertz)")
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--prep-dt", type=float, default=0.05,
                     help="time step of the compression and relaxation before shear (default "
@@ -128,6 +131,8 @@ def main():
         die("LAMMPS executable '%s' not found on PATH" % a.lmp)
     if a.n <= 0 or a.n % 4:
         die("--n must be a positive multiple of 4")
+    if a.limit_damping and a.law != "linear":
+        die("--limit-damping is for --law linear only")
     if a.gamma <= 0 or a.dt <= 0 or a.prep_dt <= 0 or a.seed < 1:
         die("--gamma, --dt and --prep-dt must be > 0 and --seed >= 1")
 
@@ -145,7 +150,7 @@ def main():
         "eta": repr(a.eta), "dt": repr(a.dt), "prep_dt": repr(a.prep_dt), "seed": a.seed,
         "equil_strain": repr(a.equil_strain), "prod_strain": repr(a.prod_strain),
         "sample_every": every, "out": "series.dat",
-        "limit_damping": 1 if a.limit_damping else 0,
+        "limit_damping": 1 if a.limit_damping else 0, "law": a.law,
     }
     env = dict(os.environ, OMP_NUM_THREADS="1")
     with tempfile.TemporaryDirectory(prefix="jamsweep_lmp_") as tmp:
