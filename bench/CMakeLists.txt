@@ -5,4 +5,4 @@ add_executable(coordinator_bench coordinator_bench.cpp)
 target_link_libraries(coordinator_bench PRIVATE jamsweep_sweep)
 
 add_executable(blocking_curve blocking_curve.cpp)
-target_link_libraries(blocking_curve PRIVATE jamsweep_engine)
+target_link_libraries(blocking_curve PRIVATE jamsweep_engine jamsweep_store)

@@ -5,13 +5,19 @@
 // block (bench/error_calibration.py measures whether the bars are honest across seeds).
 //   blocking_curve [--nu 0.64] [--gamma 1e-3] [--n 1728] [--seed 1] [--equil-strain 2]
 //                  [--prod-strain 10]
+//   blocking_curve --run-file FILE.h5   the same for a finished task of a campaign, from its run
+//                  file: the production samples, and the engine's error from its checkpoint's
+//                  blocking levels (so exactly the error the database holds)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "engine/Simulation.hpp"
+#include "store/RunFile.hpp"
 
 namespace {
 
@@ -31,6 +37,19 @@ void report(const char* name, const std::vector<double>& x, double strain_per_sa
                 name, n, strain_per_sample, mean, engine.error, engine.effective_samples,
                 engine.converged ? "converged" : "not converged: a bound");
     // Means of ten equal stretches of production: a drift left from the start shows here.
+    // Means over each unit of strain: the scale of the slow fluctuations.
+    if (n * strain_per_sample >= 2.0) {
+        std::printf("  means of each unit of strain:");
+        const std::size_t per_unit =
+            static_cast<std::size_t>(std::llround(1.0 / strain_per_sample));
+        for (std::size_t lo = 0; lo + per_unit <= n; lo += per_unit) {
+            double m = 0.0;
+            for (std::size_t i = lo; i < lo + per_unit; ++i)
+                m += x[i];
+            std::printf(" %.4g", m / static_cast<double>(per_unit));
+        }
+        std::printf("\n");
+    }
     std::printf("  means of ten stretches, relative to the mean:");
     for (int q = 0; q < 10; ++q) {
         double m = 0.0;
@@ -82,7 +101,54 @@ void report(const char* name, const std::vector<double>& x, double strain_per_sa
 
 } // namespace
 
+// The production samples of a finished run file, and the engine's estimates from its checkpoint.
+int fromRunFile(const std::string& path) {
+    const jamsweep::RunFileContents f = jamsweep::RunFile::read(path);
+    if (!f.checkpoint) {
+        std::fprintf(stderr, "blocking_curve: %s has no checkpoint\n", path.c_str());
+        return 1;
+    }
+    for (const auto& [name, value] : f.parameters.values) {
+        std::printf("%s = ", name.c_str());
+        std::visit(
+            [](const auto& v) {
+                if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>)
+                    std::printf("%s\n", v.c_str());
+                else
+                    std::printf("%.12g\n", static_cast<double>(v));
+            },
+            value);
+    }
+    std::printf("\n");
+    for (int o : {jamsweep::kSigma, jamsweep::kPi}) {
+        jamsweep::BlockingAccumulator acc;
+        acc.restore(f.checkpoint->stats[o]);
+        const jamsweep::Estimate e = acc.estimate();
+        // The engine's production samples are the last e.samples of the series.
+        const std::vector<double>& all = f.series.values[o];
+        if (e.samples < 16 || e.samples > all.size()) {
+            std::fprintf(stderr, "blocking_curve: %s: %llu production samples of %zu\n",
+                         path.c_str(), static_cast<unsigned long long>(e.samples), all.size());
+            return 1;
+        }
+        const std::size_t first = all.size() - e.samples;
+        const std::vector<double> x(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
+        const std::vector<double>& g = f.series.strain;
+        const double per = (g.back() - g[first]) / static_cast<double>(all.size() - 1 - first);
+        report(jamsweep::kObservableNames[o].data(), x, per, e);
+    }
+    return 0;
+}
+
 int main(int argc, char** argv) {
+    if (argc == 3 && std::string(argv[1]) == "--run-file") {
+        try {
+            return fromRunFile(argv[2]);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "blocking_curve: %s\n", e.what());
+            return 1;
+        }
+    }
     jamsweep::SimulationConfig c;
     c.n = 1728;
     c.nu = 0.64;
