@@ -565,7 +565,9 @@ void ResultStore::markFailed(std::int64_t task, const std::string& error, double
     auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'failed', error = ?1, "
                                         "finished_at = ?3, wall_s = coalesce(wall_s, 0) + ?4, ") +
                             kAddCpuSql + " WHERE id = ?5");
-    up.bind(1, error).bind(2, cpu_s).bind(3, utcNow()).bind(4, wall_s).bind(5, task).run();
+    // no run CPU time (?9): a failed segment's work is not kept, so its CPU time is added
+    up.bind(1, error).bind(2, cpu_s).bind(3, utcNow()).bind(4, wall_s).bind(5, task);
+    up.bind(9, std::optional<double>()).run();
     auto log = m_db->prepare("INSERT INTO task_errors(task_id, attempt, error, at) "
                              "SELECT id, attempts, ?, ? FROM tasks WHERE id = ?");
     log.bind(1, error).bind(2, utcNow()).bind(3, task).run();

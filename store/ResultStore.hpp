@@ -95,11 +95,12 @@ public:
     int retryFailed(std::int64_t campaign_id, int max_attempts);
 
     void markRunning(std::int64_t task, const std::string& host, const std::string& code_version);
-    // wall_s: this process's time on the task, added to the task's total; cpu_s: the CPU time
-    // its thread got meanwhile, added likewise. Not measured (nullopt), or a segment before
-    // schema 5, and the task's CPU time is unknown (NULL) from then on, unless run_cpu_s, the
-    // CPU time of the whole run as its checkpoints carried it, is given: it replaces the total
-    // (a killed process's segment after its last checkpoint is redone and not counted).
+    // wall_s: this process's time on the task, added to the task's total. run_cpu_s, when given:
+    // the CPU time of the run whose state this segment ends with, as its checkpoints carried it;
+    // it replaces the task's CPU time (a killed process's work after its last checkpoint, and a
+    // run discarded before, are left out, while wall_s counts them). Otherwise cpu_s, the CPU
+    // time this segment's thread got, is added; not measured (nullopt), or a segment before
+    // schema 5, and the task's CPU time is unknown (NULL) until a run_cpu_s comes.
     void markDone(std::int64_t task, const SimulationResult& result, double wall_s,
                   std::optional<double> cpu_s = std::nullopt,
                   std::optional<double> run_cpu_s = std::nullopt);

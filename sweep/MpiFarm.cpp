@@ -226,7 +226,8 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
         for (std::size_t i : w.held) {
             TaskOutcome o;
             o.kind = TaskOutcome::Kind::Interrupted;
-            // Its time on the task is lost with it: the task's CPU time becomes unknown.
+            // Its time on the task is lost with it: the task's CPU time becomes unknown, until a
+            // later segment resumes from a checkpoint that carries the run's CPU time.
             store.markInterrupted(tasks[i].id, 0.0, std::nullopt);
             s.given_up.insert(tasks[i].id);
             ++report.interrupted;

@@ -288,8 +288,8 @@ TEST(ResultStore, CpuTimeAddsUpOverSegmentsAndIsUnknownOnceASegmentLacksIt) {
     store.markInterrupted(r, 3.0, 2.0, 6.5);
     EXPECT_EQ(cpu(r), std::optional<double>(6.5));
     store.markRunning(r, "host", "v1");
-    store.markDone(r, fakeResult(0.003, 0.0125), 1.5, 1.25, 7.75);
-    EXPECT_EQ(cpu(r), std::optional<double>(7.75));
+    store.markDone(r, fakeResult(0.003, 0.0125), 1.5, 1.25, 9.0); // replaced, not added to
+    EXPECT_EQ(cpu(r), std::optional<double>(9.0));
     store.database().exec("UPDATE tasks SET status = 'pending' WHERE id IN (" + std::to_string(k) +
                           ", " + std::to_string(r) + ")");
     store.markRunning(w, "host", "v1");
