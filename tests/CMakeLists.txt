@@ -68,13 +68,14 @@ if(JAMSWEEP_HAVE_MPI)
 endif()
 
 # The independent code: jamsweep against LAMMPS (Debian's lammps) at two state points of each
-# contact law (the Hertz law at N = 500 and three seeds, to keep the suite's time down). Skipped
-# (exit 77) where lmp is not installed; scripts/test.sh installs it.
+# contact law, at N = 500 with three seeds (N = 1728 and two seeds took 245 s for the linear law
+# alone; the README gives both). Skipped (exit 77) where lmp is not installed; scripts/test.sh
+# installs it.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
     add_test(NAME engine.LammpsAgreement
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/lammps/compare.py
-                --jamsweep $<TARGET_FILE:jamsweep>)
+                --jamsweep $<TARGET_FILE:jamsweep> --n 500 --seeds 1,2,3)
     add_test(NAME engine.LammpsAgreementHertz
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/lammps/compare.py
                 --jamsweep $<TARGET_FILE:jamsweep> --law hertz --n 500 --seeds 1,2,3

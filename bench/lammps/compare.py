@@ -87,15 +87,21 @@ def main():
     print("| nu | Gamma | observable | jamsweep | LAMMPS | difference / combined error |")
     print("|---|---|---|---|---|---|")
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        # Every run is submitted at once, LAMMPS's (about three times longer) first, so that the
+        # two workers stay busy to the end; the results are printed point by point.
+        theirs = {(point, seed): pool.submit(
+                      run_json, [sys.executable, os.path.join(HERE, "reference.py"),
+                                 "--nu", point.split(":")[0], "--gamma", point.split(":")[1],
+                                 "--seed", seed, "--prep-dt", str(args.prep_dt)] + common)
+                  for point in points for seed in seeds}
+        ours = {(point, seed): pool.submit(
+                    run_json, [args.jamsweep, "simulate", "--nu", point.split(":")[0],
+                               "--gamma", point.split(":")[1], "--seed", seed, "--json"] + common)
+                for point in points for seed in seeds}
         for point in points:
             nu, gamma = point.split(":")
-            ours = [pool.submit(run_json, [args.jamsweep, "simulate", "--nu", nu, "--gamma", gamma,
-                                           "--seed", seed, "--json"] + common) for seed in seeds]
-            theirs = [pool.submit(run_json, [sys.executable, os.path.join(HERE, "reference.py"),
-                                             "--nu", nu, "--gamma", gamma, "--seed", seed,
-                                             "--prep-dt", str(args.prep_dt)] + common)
-                      for seed in seeds]
-            a, b = average([f.result() for f in ours]), average([f.result() for f in theirs])
+            a = average([ours[(point, seed)].result() for seed in seeds])
+            b = average([theirs[(point, seed)].result() for seed in seeds])
             for key, label in KEYS:
                 err = math.hypot(a[key + "_err"], b[key + "_err"])
                 z = (a[key] - b[key]) / err if err > 0 else float("inf")
