@@ -175,9 +175,12 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
         else
             rows.push_back({q, "not fitted: " + f.problem, "", ""});
     }
-    // The direct runs against the inversion, summed up: chi^2 of the deviations and the largest.
+    // The direct runs against the inversion, summed up: chi^2 of the deviations and the largest,
+    // and the largest difference of sigma/p in value: the inverted sigma/p's error treats the
+    // errors of Sigma and Pi, which the same runs make and which move together, as independent,
+    // so it is an upper bound and its chi^2 comes out small; the value says how close they are.
     int compared = 0;
-    double chi2_nu = 0.0, chi2_f = 0.0, worst_nu = 0.0, worst_f = 0.0;
+    double chi2_nu = 0.0, chi2_f = 0.0, worst_nu = 0.0, worst_f = 0.0, worst_f_rel = 0.0;
     for (const DirectComparison& d : a.direct) {
         if (!d.compared) continue;
         ++compared;
@@ -185,6 +188,7 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
         chi2_f += d.friction_deviation * d.friction_deviation;
         worst_nu = std::max(worst_nu, std::abs(d.nu_deviation));
         worst_f = std::max(worst_f, std::abs(d.friction_deviation));
+        worst_f_rel = std::max(worst_f_rel, std::abs(d.friction.value / d.inverted.friction - 1.0));
     }
     if (!a.direct.empty()) {
         const std::string q = "direct constant-pressure runs against the inversion (" +
@@ -196,7 +200,8 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
                             : "ν: χ² = " + fmt("%.1f", chi2_nu) + " for " +
                                   std::to_string(compared) + ", largest " + fmt("%.1fσ", worst_nu) +
                                   "; σ/p: χ² = " + fmt("%.1f", chi2_f) + ", largest " +
-                                  fmt("%.1fσ", worst_f),
+                                  fmt("%.1fσ", worst_f) + ", in value within " +
+                                  fmt("%.2g%%", 100.0 * worst_f_rel),
                         "agree (the paper's premise)", ""});
     }
     if (a.energy.found) {
@@ -207,7 +212,7 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
             a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
         rows.push_back({"energy balance: ν T^{3/2} / (ΣΓ) over the same points",
                         fmt("%.3g", a.energy.ratio_min) + " to " + fmt("%.3g", a.energy.ratio_max),
-                        "≃ 1 (Eq. 7; no constant given)", ""});
+                        "Eq. 7's ≃, a scaling: no constant given", ""});
     }
     rows.push_back({"dissipation / (ΣΓ) − 1, largest over the points",
                     a.energy.points.empty()

@@ -332,11 +332,39 @@ TEST(ReportCommand, DirectRunsGetTheirCsvAndTheFrictionFigure) {
     const std::string text((std::istreambuf_iterator<char>(md)), {});
     EXPECT_NE(text.find("Direct constant-pressure runs against the inversion"), std::string::npos)
         << text;
-    // The summary table at the top sums the direct comparison up.
+    // The summary table at the top sums the direct comparison up, with the largest difference of
+    // sigma/p in value, which the CSV's direct and inverted columns give.
     EXPECT_TRUE(std::regex_search(
         text, std::regex("\\| linear \\| direct constant-pressure runs against the inversion "
                          "\\([0-2] of 2 comparable\\) \\| ")))
         << text;
+    {
+        std::ifstream again(out / "linear-direct.csv");
+        std::getline(again, line); // header
+        double largest = -1.0;
+        while (std::getline(again, line)) {
+            std::vector<std::string> cell;
+            std::stringstream fields(line);
+            std::string c;
+            while (std::getline(fields, c, ','))
+                cell.push_back(c);
+            ASSERT_GE(cell.size(), 18u) << line;
+            if (cell[14] == "1")
+                largest =
+                    std::max(largest, std::abs(std::stod(cell[10]) / std::stod(cell[17]) - 1));
+        }
+        std::smatch within;
+        if (largest >= 0) {
+            ASSERT_TRUE(std::regex_search(text, within,
+                                          std::regex("σ/p: χ² = [0-9.]+, largest [0-9.]+σ, in "
+                                                     "value within ([0-9.e+-]+)%")))
+                << text;
+            EXPECT_NEAR(std::stod(within[1]), 100.0 * largest, 0.05 * 100.0 * largest + 1e-9)
+                << text;
+        } else {
+            EXPECT_NE(text.find("none inside the inverted range"), std::string::npos) << text;
+        }
+    }
     std::ifstream gp(out / "linear-friction.gp");
     const std::string script((std::istreambuf_iterator<char>(gp)), {});
     EXPECT_NE(script.find("linear-direct.csv"), std::string::npos) << script;
