@@ -257,7 +257,9 @@ void addStatusCommand(CLI::App& app) {
                                   .c_str()
                             : "",
             cores, cores == 1 ? "" : "s", kRateTasks,
-            measured.empty() ? " (none has its CPU time yet: schema 5)" : (": " + measured).c_str(),
+            measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
+                               "on, and kept over a killed process from build 40c5ffa on)"
+                             : (": " + measured).c_str(),
             any_wall ? "; * at the wall-time rate of the finished tasks of the law, too long if "
                        "they shared their cores"
                      : "");

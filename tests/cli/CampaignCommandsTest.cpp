@@ -320,7 +320,7 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
     const Outcome w = sh("status " + db + " --threads 1");
     ASSERT_EQ(w.exit_code, 0) << w.out;
     EXPECT_TRUE(std::regex_search(w.out, std::regex(left_re + " +1h00m\\*\n"))) << w.out;
-    EXPECT_NE(w.out.find("none has its CPU time yet"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("no finished task has a CPU time yet"), std::string::npos) << w.out;
     EXPECT_NE(w.out.find("* at the wall-time rate of the finished tasks of the law"),
               std::string::npos)
         << w.out;
