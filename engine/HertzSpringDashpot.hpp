@@ -1,5 +1,5 @@
 #pragma once
-// Hertzian normal contact with a constant dashpot (the paper's Figs 5-7, stiffness k'').
+// Hertzian normal contact with a constant dashpot (the paper's Figs 7-8, stiffness k'').
 //   F_n = k'' delta^{3/2} - eta v_n                [k'' a^{3/2}]
 //   delta = r_i + r_j - |r_ij| > 0   overlap       [a]
 // Units m = k'' = a = 1: the damping input eta/sqrt(k'' m sqrt(a)) is eta itself, and shear rate
