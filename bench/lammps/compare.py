@@ -81,6 +81,8 @@ def main():
     common = ["--law", args.law, "--n", str(args.n), "--equil-strain", str(args.equil_strain),
               "--prod-strain", str(args.prod_strain), "--dt", str(args.dt)]
     seeds = [s.strip() for s in args.seeds.split(",") if s.strip()]
+    if not seeds or not all(s.isdigit() and int(s) >= 1 for s in seeds):
+        ap.error("--seeds must be a comma-separated list of integers >= 1, got '%s'" % args.seeds)
     worst = 0.0
     print("law %s, seeds %s, N = %d, dt = %g (LAMMPS prepared at %g), production strain %g each"
           % (args.law, ",".join(seeds), args.n, args.dt, args.prep_dt, args.prod_strain))
