@@ -16,11 +16,18 @@ std::string fmt(double v) {
     return numberText(v, "%.6g");
 }
 
-// Relative error interpolated linearly in nu between the bracketing grid points.
-double relativeErrorAt(const std::vector<double>& nu, const std::vector<double>& rel, double x) {
+// The index j of the grid interval [nu_j, nu_j+1] that holds x (the first or last for x outside).
+std::size_t bracket(const std::vector<double>& nu, double x) {
     std::size_t j = 0;
     while (j + 2 < nu.size() && x > nu[j + 1])
         ++j;
+    return j;
+}
+
+// Relative error (or relative covariance) interpolated linearly in nu between the bracketing grid
+// points.
+double relativeErrorAt(const std::vector<double>& nu, const std::vector<double>& rel, double x) {
+    const std::size_t j = bracket(nu, x);
     const double t = std::clamp((x - nu[j]) / (nu[j + 1] - nu[j]), 0.0, 1.0);
     return (1 - t) * rel[j] + t * rel[j + 1];
 }
@@ -50,7 +57,8 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         r.pi_target = pi_target;
         r.gamma = gamma;
         r.inertial = gamma / std::sqrt(pi_target);
-        std::vector<double> nu, log_pi, rel_pi, log_sigma, rel_sigma;
+        // cov: rho e_sigma e_pi, the relative covariance of Sigma and Pi (0 where rho is unknown)
+        std::vector<double> nu, log_pi, rel_pi, log_sigma, rel_sigma, cov, has_rho;
         for (const StatePoint& p : table.atGamma(gamma)) {
             auto usable = [](const ValueError& v) {
                 return v.value > 0.0 && std::isfinite(v.value) && std::isfinite(v.error) &&
@@ -62,6 +70,9 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
             rel_pi.push_back(p.pi.error / p.pi.value);
             log_sigma.push_back(std::log(p.sigma.value));
             rel_sigma.push_back(p.sigma.error / p.sigma.value);
+            const bool known = std::isfinite(p.sigma_pi_corr);
+            cov.push_back(known ? p.sigma_pi_corr * rel_sigma.back() * rel_pi.back() : 0.0);
+            has_rho.push_back(known ? 1.0 : 0.0);
         }
         const double y = std::log(pi_target);
         if (nu.size() < 2) {
@@ -108,21 +119,35 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         };
         nu = slice(nu), log_pi = slice(log_pi), rel_pi = slice(rel_pi);
         log_sigma = slice(log_sigma), rel_sigma = slice(rel_sigma);
+        cov = slice(cov), has_rho = slice(has_rho);
         const MonotoneInterpolant pi_of_nu(nu, log_pi);
         const MonotoneInterpolant linear_nu_of_pi(log_pi, nu); // only its linear() is used
         r.nu = pi_of_nu.inverse(y);
         // Error of nu: the interpolated relative error of Pi over d ln Pi / d nu, and half the
         // difference from straight-line interpolation as the interpolation's own uncertainty.
         const double slope = pi_of_nu.derivative(r.nu);
-        const double stat = relativeErrorAt(nu, rel_pi, r.nu) / slope;
+        const double e_pi = relativeErrorAt(nu, rel_pi, r.nu);
+        const double stat = e_pi / slope;
         const double interp = 0.5 * std::abs(r.nu - linear_nu_of_pi.linear(y));
         r.nu_err = std::hypot(stat, interp);
         const MonotoneInterpolant sigma_of_nu(nu, log_sigma);
         const double log_s = sigma_of_nu(r.nu);
         const double s_interp = 0.5 * std::abs(log_s - sigma_of_nu.linear(r.nu));
+        // d ln Sigma* = d ln Sigma(nu*) + S d nu*, d nu* = -d ln Pi(nu*) / P (S, P: the slopes of
+        // ln Sigma and ln Pi in nu), so the errors of Sigma and Pi enter as
+        //   e_s^2 + (S/P)^2 e_p^2 - 2 (S/P) cov,  cov = rho e_s e_p,
+        // which the correlation of the runs' Sigma and Pi (rho > 0) makes much smaller than the
+        // independent sum. The covariance is interpolated like the errors, and capped at e_s e_p
+        // (|rho| <= 1 after interpolation).
+        const double e_sigma = relativeErrorAt(nu, rel_sigma, r.nu);
+        const double s_slope = sigma_of_nu.derivative(r.nu);
+        const double c = std::min(relativeErrorAt(nu, cov, r.nu), e_sigma * e_pi);
+        const std::size_t j = bracket(nu, r.nu);
+        if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0 && e_sigma * e_pi > 0.0)
+            r.sigma_pi_corr = c / (e_sigma * e_pi);
         const double rel_s =
-            std::sqrt(std::pow(relativeErrorAt(nu, rel_sigma, r.nu), 2) +
-                      std::pow(sigma_of_nu.derivative(r.nu) * r.nu_err, 2) + s_interp * s_interp);
+            std::sqrt(std::max(0.0, e_sigma * e_sigma + std::pow(s_slope * r.nu_err, 2) +
+                                        s_interp * s_interp - 2.0 * (s_slope / slope) * c));
         r.sigma = std::exp(log_s);
         r.sigma_err = r.sigma * rel_s;
         r.friction = r.sigma / pi_target;

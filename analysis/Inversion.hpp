@@ -4,6 +4,7 @@
 // Sigma there by the same interpolation of ln Sigma; then I = Gamma / sqrt(Pi*) and
 // sigma/p = Sigma / Pi*. A target outside the measured Pi range at that Gamma is reported as out of
 // range, never extrapolated.
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,6 +32,10 @@ struct InversionPoint {
     // state is carried by nu.
     double inertial = 0.0, inertial_err = 0.0;
     double friction = 0.0, friction_err = 0.0; // Sigma / Pi*
+    // The correlation of the errors of Sigma and Pi at nu*, interpolated from the bracketing
+    // points; NaN when one of them has none (the errors are then combined as independent there,
+    // which overstates the error of Sigma*).
+    double sigma_pi_corr = std::numeric_limits<double>::quiet_NaN();
 };
 
 std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_target);

@@ -176,14 +176,16 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
             rows.push_back({q, "not fitted: " + f.problem, "", ""});
     }
     // The direct runs against the inversion, summed up: chi^2 of the deviations and the largest,
-    // and the largest difference of sigma/p in value: the inverted sigma/p's error treats the
-    // errors of Sigma and Pi, which the same runs make and which move together, as independent,
-    // so it is an upper bound and its chi^2 comes out small; the value says how close they are.
-    int compared = 0;
+    // and the largest difference of sigma/p in value. Where a run lacks the correlation of its
+    // Sigma and Pi (schema 5 and older), sigma/p's error treats them as independent, an upper bound
+    // that makes chi^2 small; the row says at how many points, and the value says how close.
+    int compared = 0, independent = 0;
     double chi2_nu = 0.0, chi2_f = 0.0, worst_nu = 0.0, worst_f = 0.0, worst_f_rel = 0.0;
     for (const DirectComparison& d : a.direct) {
         if (!d.compared) continue;
         ++compared;
+        if (!std::isfinite(d.direct.sigma_pi_corr) || !std::isfinite(d.inverted.sigma_pi_corr))
+            ++independent;
         chi2_nu += d.nu_deviation * d.nu_deviation;
         chi2_f += d.friction_deviation * d.friction_deviation;
         worst_nu = std::max(worst_nu, std::abs(d.nu_deviation));
@@ -194,15 +196,19 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
         const std::string q = "direct constant-pressure runs against the inversion (" +
                               std::to_string(compared) + " of " + std::to_string(a.direct.size()) +
                               " comparable)";
-        rows.push_back({q,
-                        compared == 0
-                            ? std::string("none inside the inverted range")
-                            : "ν: χ² = " + fmt("%.1f", chi2_nu) + " for " +
-                                  std::to_string(compared) + ", largest " + fmt("%.1fσ", worst_nu) +
-                                  "; σ/p: χ² = " + fmt("%.1f", chi2_f) + ", largest " +
-                                  fmt("%.1fσ", worst_f) + ", in value within " +
-                                  fmt("%.2g%%", 100.0 * worst_f_rel),
-                        "agree (the paper's premise)", ""});
+        rows.push_back(
+            {q,
+             compared == 0
+                 ? std::string("none inside the inverted range")
+                 : "ν: χ² = " + fmt("%.1f", chi2_nu) + " for " + std::to_string(compared) +
+                       ", largest " + fmt("%.1fσ", worst_nu) +
+                       "; σ/p: χ² = " + fmt("%.1f", chi2_f) + ", largest " + fmt("%.1fσ", worst_f) +
+                       ", in value within " + fmt("%.2g%%", 100.0 * worst_f_rel) +
+                       (independent == 0 ? std::string()
+                                         : " (σ/p errors of " + std::to_string(independent) +
+                                               " treat Σ and Π as independent, which overstates "
+                                               "them: runs without their correlation)"),
+             "agree (the paper's premise)", ""});
     }
     if (a.energy.found) {
         std::string nus;
@@ -341,9 +347,10 @@ std::vector<std::filesystem::path> ModelReport::writeData() {
         out.push_back(f.commit());
     }
     {
-        CsvFile f(file("inversion.csv"), {"pi_target", "gamma", "status", "nu", "nu_err",
-                                          "inertial_number", "inertial_number_err", "friction",
-                                          "friction_err", "sigma", "sigma_err", "note"});
+        CsvFile f(file("inversion.csv"),
+                  {"pi_target", "gamma", "status", "nu", "nu_err", "inertial_number",
+                   "inertial_number_err", "friction", "friction_err", "sigma", "sigma_err", "note",
+                   "sigma_pi_corr"});
         for (const InversionPoint& p : m_a.inversion) {
             f.add(p.pi_target).add(p.gamma).add(std::string(statusName(p.status)));
             if (p.status == InversionStatus::Ok) {
@@ -355,6 +362,7 @@ std::vector<std::filesystem::path> ModelReport::writeData() {
                     f.addEmpty();
             }
             f.add(p.note);
+            f.add(p.status == InversionStatus::Ok ? p.sigma_pi_corr : std::nan(""));
             f.endRow();
         }
         out.push_back(f.commit());
@@ -400,7 +408,9 @@ std::vector<std::filesystem::path> ModelReport::writeData() {
                                        "inverted_friction_err",
                                        "nu_deviation",
                                        "friction_deviation",
-                                       "note"});
+                                       "note",
+                                       "sigma_pi_corr",
+                                       "inverted_sigma_pi_corr"});
         for (const DirectComparison& d : m_a.direct) {
             f.add(d.direct.pi_target).add(d.direct.gamma);
             for (const ValueError* v :
@@ -419,6 +429,7 @@ std::vector<std::filesystem::path> ModelReport::writeData() {
                 for (int k = 0; k < 6; ++k)
                     f.addEmpty();
             f.add(d.note);
+            f.add(d.direct.sigma_pi_corr).add(d.compared ? d.inverted.sigma_pi_corr : std::nan(""));
             f.endRow();
         }
         out.push_back(f.commit());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -51,7 +52,9 @@ std::vector<StatePoint> ModelTable::atGamma(double gamma) const {
 
 ValueError DirectPoint::friction() const {
     const double f = sigma.value / pi.value;
-    return {f, std::abs(f) * std::hypot(sigma.error / sigma.value, pi.error / pi.value)};
+    const double es = sigma.error / sigma.value, ep = pi.error / pi.value;
+    const double rho = std::isfinite(sigma_pi_corr) ? sigma_pi_corr : 0.0;
+    return {f, std::abs(f) * std::sqrt(std::max(0.0, es * es + ep * ep - 2.0 * rho * es * ep))};
 }
 
 ValueError DirectPoint::inertial() const {
@@ -75,6 +78,18 @@ ValueError combine(const std::vector<ValueError>& runs) {
         error = std::isnan(error) ? scatter : std::max(error, scatter);
     }
     return {mean, error};
+}
+
+// The correlation of the propagated errors of the mean over runs (see StatePoint).
+double combinedCorrelation(const std::vector<const ResultRecord*>& runs) {
+    double cov = 0.0, vs = 0.0, vp = 0.0;
+    for (const ResultRecord* r : runs) {
+        if (!std::isfinite(r->sigma_pi_corr)) return std::numeric_limits<double>::quiet_NaN();
+        cov += r->sigma_pi_corr * r->sigma.error * r->pi.error;
+        vs += r->sigma.error * r->sigma.error, vp += r->pi.error * r->pi.error;
+    }
+    const double rho = cov / std::sqrt(vs * vp);
+    return std::isfinite(rho) ? rho : std::numeric_limits<double>::quiet_NaN();
 }
 
 } // namespace
@@ -121,6 +136,7 @@ std::vector<ModelTable> buildModelTables(const std::vector<ResultRecord>& record
             p.temperature = field(&ResultRecord::temperature);
             p.coordination = field(&ResultRecord::coordination);
             p.dissipation = field(&ResultRecord::dissipation);
+            p.sigma_pi_corr = combinedCorrelation(runs);
             for (const ResultRecord* r : runs) {
                 p.strain += r->strain;
                 p.unconverged_runs += r->errors_converged ? 0 : 1;
@@ -143,6 +159,7 @@ std::vector<ModelTable> buildModelTables(const std::vector<ResultRecord>& record
                 d.nu = combine(nu);
                 d.sigma = combine(sigma);
                 d.pi = combine(pi);
+                d.sigma_pi_corr = combinedCorrelation(runs);
                 t.direct.push_back(d);
             }
         tables.push_back(std::move(t));

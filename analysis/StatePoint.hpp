@@ -1,6 +1,7 @@
 #pragma once
 // One measured state point (a model, nu and Gamma) with every seed and campaign that reached it
 // combined, and the series of state points of one model.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ std::string describe(const ModelKey& m); // "linear, N = 1728, eta = 1, dt = 0.0
 struct StatePoint {
     double nu = 0.0, gamma = 0.0;
     ValueError sigma, pi, temperature, coordination, dissipation;
+    // Correlation of the errors of Sigma and Pi: that of the propagated errors, sum_i rho_i
+    // e_sigma,i e_pi,i / (sqrt(sum e_sigma,i^2) sqrt(sum e_pi,i^2)); NaN unless every run has one.
+    double sigma_pi_corr = std::numeric_limits<double>::quiet_NaN();
     int runs = 0;        // seeds (and campaigns) combined
     double strain = 0.0; // production strain summed over the runs
     // Runs whose blocking errors did not meet the plateau criterion (their errors are lower
@@ -33,10 +37,11 @@ struct StatePoint {
 struct DirectPoint {
     double pi_target = 0.0, gamma = 0.0;
     ValueError nu, sigma, pi;
+    double sigma_pi_corr = std::numeric_limits<double>::quiet_NaN(); // as StatePoint's
     int runs = 0;
     double strain = 0.0;
     // sigma/p = Sigma / Pi and I = Gamma / sqrt(Pi) from the measured Pi (errors first order,
-    // Sigma and Pi treated as independent).
+    // with the correlation of Sigma and Pi; treated as independent where it is unknown).
     ValueError friction() const;
     ValueError inertial() const;
 };

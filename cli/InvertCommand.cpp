@@ -1,5 +1,6 @@
 #include "cli/InvertCommand.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "cli/AnalysisArguments.hpp"
@@ -51,7 +52,8 @@ std::string directJson(const std::string& law, const analysis::DirectComparison&
 void printCsv(const std::vector<ModelAnalysis>& all) {
     std::printf("law,pi_target,gamma,status,nu,nu_err,inertial_number,inertial_number_err,"
                 "friction,friction_err,sigma,sigma_err,note,direct_nu,direct_nu_err,"
-                "direct_friction,direct_friction_err,nu_deviation,friction_deviation\n");
+                "direct_friction,direct_friction_err,nu_deviation,friction_deviation,"
+                "sigma_pi_corr\n");
     for (const ModelAnalysis& a : all)
         for (const InversionPoint& p : a.inversion) {
             std::printf("%s,%s,%s,%s", a.table.model.law.c_str(), formatDouble(p.pi_target).c_str(),
@@ -70,6 +72,7 @@ void printCsv(const std::vector<ModelAnalysis>& all) {
             cell(d ? d->friction.value : 0, d), cell(d ? d->friction.error : 0, d);
             cell(d ? d->nu_deviation : 0, d && d->compared);
             cell(d ? d->friction_deviation : 0, d && d->compared);
+            cell(p.sigma_pi_corr, ok && std::isfinite(p.sigma_pi_corr));
             std::printf("\n");
         }
 }
@@ -90,7 +93,8 @@ void printJson(const std::vector<ModelAnalysis>& all) {
                 j.add("friction", p.friction)
                     .add("friction_err", p.friction_err)
                     .add("sigma", p.sigma)
-                    .add("sigma_err", p.sigma_err);
+                    .add("sigma_err", p.sigma_err)
+                    .add("sigma_pi_corr", p.sigma_pi_corr); // null: unknown, independent
             else
                 j.addNull("friction").addNull("friction_err").addNull("sigma").addNull("sigma_err");
             j.add("note", p.note);
@@ -129,6 +133,15 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                         std::string(statusName(p.status)).c_str(), nu, p.inertial, mu,
                         p.note.empty() ? "" : "  ", p.note.c_str());
         }
+        int inverted = 0, correlated = 0;
+        for (const InversionPoint& p : a.inversion)
+            if (p.status == InversionStatus::Ok)
+                ++inverted, correlated += std::isfinite(p.sigma_pi_corr) ? 1 : 0;
+        if (inverted > correlated)
+            std::printf("  sigma/p errors: %d of %d points treat the errors of Sigma and Pi as "
+                        "independent (runs without their correlation, before schema 6), which "
+                        "overstates them\n",
+                        inverted - correlated, inverted);
         for (const auto& f : a.friction_fits) {
             if (f.found)
                 std::printf("  phi (Pi* = %g, %g <= I <= %g, %d points): %.4f ± %.4f   paper 1/5\n",

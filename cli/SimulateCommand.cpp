@@ -1,5 +1,6 @@
 #include "cli/SimulateCommand.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -57,6 +58,9 @@ void printText(const SimulationConfig& c, const SimulationResult& r) {
     if (r.nu) print_row("nu", *r.nu);
     for (const Row& row : rows)
         print_row(row.label, r[row.o]);
+    std::printf("  correlation of the errors of Sigma and Pi: %s\n",
+                std::isfinite(r.sigma_pi_correlation) ? g17(r.sigma_pi_correlation).c_str()
+                                                      : "unknown");
     std::printf("  Sigma*Gamma = %s (balances the dissipation in steady state)\n",
                 g17(r[kSigma].mean * c.shear_rate).c_str());
     std::printf("  strain %s averaged after %s of equilibration; %llu steps, %llu samples, %llu "
@@ -83,6 +87,7 @@ void printJson(const SimulationConfig& c, const SimulationResult& r) {
     j.add("dissipation", r[kDissipation].mean).add("dissipation_err", r[kDissipation].error);
     j.add("elastic_energy", r[kElasticEnergy].mean);
     j.add("sigma_neff", r[kSigma].effective_samples).add("pi_neff", r[kPi].effective_samples);
+    j.add("sigma_pi_corr", r.sigma_pi_correlation);
     bool converged = true;
     for (const Estimate& e : r.estimates)
         converged = converged && e.converged;

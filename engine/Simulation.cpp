@@ -83,6 +83,14 @@ Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot&
                    snap.list_offset_at_build, snap.list_builds);
     for (int o = 0; o < kObservableCount; ++o)
         m_stats[o].restore(snap.stats[o]);
+    m_sigma_pi_known = snap.sigma_pi_comoment.has_value();
+    if (m_sigma_pi_known) {
+        if (snap.sigma_pi_comoment->size() != snap.stats[kSigma].size() ||
+            snap.stats[kPi].size() != snap.stats[kSigma].size())
+            throw Error(ErrorCode::Storage,
+                        "the checkpoint's Sigma-Pi co-moments do not match its blocking levels");
+        m_sigma_pi.restore(*snap.sigma_pi_comoment);
+    }
     m_preparation = snap.preparation;
     m_preparation_s = snap.preparation_s;
     m_stepping_s = snap.stepping_s;
@@ -114,6 +122,7 @@ SimulationSnapshot Simulation::snapshot() const {
     }
     for (int o = 0; o < kObservableCount; ++o)
         snap.stats[o] = m_stats[o].levels();
+    if (m_sigma_pi_known) snap.sigma_pi_comoment = m_sigma_pi.comoments();
     snap.preparation = m_preparation;
     snap.preparation_s = m_preparation_s;
     snap.stepping_s = m_stepping_s;
@@ -346,7 +355,11 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
             const Phase phase = m_step > m_equil_steps ? Phase::Production : Phase::Equilibration;
             if (phase == Phase::Production) {
                 for (int o = 0; o < kObservableCount; ++o)
-                    m_stats[o].add(smp.values[o]);
+                    if ((o != kSigma && o != kPi) || !m_sigma_pi_known)
+                        m_stats[o].add(smp.values[o]);
+                if (m_sigma_pi_known)
+                    m_sigma_pi.add(m_stats[kSigma], m_stats[kPi], smp.values[kSigma],
+                                   smp.values[kPi]);
                 if constexpr (kBarostat) m_nu_stats.add(*smp.nu);
             }
             if (sink) sink(smp, phase);
@@ -371,6 +384,8 @@ SimulationResult Simulation::result() const {
     r.sample_interval = m_sample_interval;
     r.preparation = m_preparation;
     if (m_constant_pressure) r.nu = m_nu_stats.estimate();
+    if (m_sigma_pi_known)
+        r.sigma_pi_correlation = m_sigma_pi.correlation(m_stats[kSigma], m_stats[kPi]);
     return r;
 }
 

@@ -6,10 +6,12 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
 #include "engine/Barostat.hpp"
+#include "engine/BlockingCovariance.hpp"
 #include "engine/ContactLaw.hpp"
 #include "engine/LeesEdwardsBox.hpp"
 #include "engine/NeighbourList.hpp"
@@ -44,6 +46,9 @@ struct SimulationResult {
     std::uint64_t sample_interval = 0;
     RelaxationReport preparation;
     std::optional<Estimate> nu; // the measured volume fraction, constant pressure only
+    // Correlation coefficient of the errors of the means of Sigma and Pi (engine/
+    // BlockingCovariance.hpp); NaN when unknown (a run continued from a checkpoint without it).
+    double sigma_pi_correlation = std::numeric_limits<double>::quiet_NaN();
 
     const Estimate& operator[](Observable o) const { return estimates[o]; }
 };
@@ -97,6 +102,8 @@ private:
     std::vector<double> m_ux, m_uy, m_uz;
     PackedPositions m_packed; // work space of the filtered pair loop
     std::array<BlockingAccumulator, kObservableCount> m_stats;
+    BlockingCovariance m_sigma_pi; // Sigma and Pi are added to m_stats through it
+    bool m_sigma_pi_known = true;  // false after a checkpoint that did not carry it
     RelaxationReport m_preparation;
     double m_preparation_s = 0.0, m_stepping_s = 0.0;
     // constant pressure

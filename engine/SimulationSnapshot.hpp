@@ -35,6 +35,9 @@ struct SimulationSnapshot {
     double list_offset_at_build = 0;
     std::uint64_t list_builds = 0;
     std::array<std::vector<BlockingAccumulator::Level>, kObservableCount> stats;
+    // co-moments of Sigma and Pi per blocking level (engine/BlockingCovariance.hpp); none in a
+    // checkpoint written before they were kept
+    std::optional<std::vector<double>> sigma_pi_comoment;
     RelaxationReport preparation;
     double preparation_s = 0, stepping_s = 0;
     std::optional<BarostatSnapshot> barostat; // constant pressure only

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace jamsweep {
@@ -58,28 +59,48 @@ public:
         e.samples = base.count;
         const double n = static_cast<double>(base.count);
         const double var0 = base.m2 / (n - 1.0);
-        const double se0 = std::sqrt(var0 / n);
-        constexpr std::uint64_t kMinBlocks = 16;
-        double bound = se0;
-        for (std::size_t k = 0; k < m_levels.size() && m_levels[k].count >= kMinBlocks; ++k) {
-            const double se = standardError(m_levels[k]);
-            if (se > bound) bound = se;
-            const double ratio = se0 > 0.0 ? se / se0 : 1.0;
-            if (std::pow(2.0, 3.0 * static_cast<double>(k)) > 2.0 * n * std::pow(ratio, 4)) {
-                e.error = se;
-                e.converged = true;
-                break;
-            }
-        }
-        if (!e.converged) e.error = bound;
+        const Choice c = choose();
+        e.error = c.error;
+        e.converged = c.converged;
         e.effective_samples = e.error > 0.0 ? var0 / (e.error * e.error) : n;
         return e;
+    }
+
+    // The level whose standard error estimate() returns: the plateau level, or where the bound was
+    // taken. None with fewer than two samples.
+    std::optional<std::size_t> errorLevel() const {
+        if (m_levels.empty() || m_levels[0].count < 2) return std::nullopt;
+        return choose().level;
     }
 
     const std::vector<Level>& levels() const noexcept { return m_levels; }
     void restore(std::vector<Level> levels) { m_levels = std::move(levels); }
 
 private:
+    struct Choice {
+        std::size_t level = 0;
+        double error = 0.0;
+        bool converged = false;
+    };
+
+    // Needs at least two samples.
+    Choice choose() const {
+        const Level& base = m_levels[0];
+        const double n = static_cast<double>(base.count);
+        const double var0 = base.m2 / (n - 1.0);
+        const double se0 = std::sqrt(var0 / n);
+        constexpr std::uint64_t kMinBlocks = 16;
+        Choice bound{0, se0, false};
+        for (std::size_t k = 0; k < m_levels.size() && m_levels[k].count >= kMinBlocks; ++k) {
+            const double se = standardError(m_levels[k]);
+            if (se > bound.error) bound = {k, se, false};
+            const double ratio = se0 > 0.0 ? se / se0 : 1.0;
+            if (std::pow(2.0, 3.0 * static_cast<double>(k)) > 2.0 * n * std::pow(ratio, 4))
+                return {k, se, true};
+        }
+        return bound;
+    }
+
     static double standardError(const Level& level) {
         const double m = static_cast<double>(level.count);
         return std::sqrt(level.m2 / (m - 1.0) / m);

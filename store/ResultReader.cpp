@@ -91,8 +91,8 @@ std::vector<ResultRecord> query(ResultStore& store, const std::string& campaign)
         "SELECT campaign, law, n, eta, dt, nu, gamma, seed, sigma, sigma_err, pi, pi_err, "
         "temperature, temperature_err, coordination, coordination_err, dissipation, "
         "dissipation_err, strain, errors_converged, ensemble, pi_target, nu_err, task_hash, "
-        "equilibrate_strain, production_strain FROM "
-        "results" +
+        "equilibrate_strain, production_strain, " +
+        std::string(store.schemaVersion() >= 6 ? "sigma_pi_corr" : "NULL") + " FROM results" +
         std::string(campaign.empty() ? "" : " WHERE campaign = ?1") +
         " ORDER BY campaign, law, n, eta, dt, ensemble, pi_target, nu, gamma, seed");
     if (!campaign.empty()) st.bind(1, campaign);
@@ -120,6 +120,7 @@ std::vector<ResultRecord> query(ResultStore& store, const std::string& campaign)
         r.equilibrate_strain = st.getDouble(24);
         r.production_strain = st.getDouble(25);
         r.nu_err = st.isNull(22) ? std::numeric_limits<double>::quiet_NaN() : st.getDouble(22);
+        if (!st.isNull(26)) r.sigma_pi_corr = st.getDouble(26);
         out.push_back(std::move(r));
     }
     return out;

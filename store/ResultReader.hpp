@@ -1,6 +1,7 @@
 #pragma once
 // Finished results as the analysis layer sees them: one record per (campaign, task) from the
 // `results` view (docs/schema.md). Reading never changes the database.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct ResultRecord {
     bool constant_pressure = false;
     double pi_target = 0.0;
     double nu_err = 0.0;
+    // Correlation coefficient of the errors of Sigma and Pi; NaN when the store has none (schema
+    // 5 and older, or a run continued from a checkpoint without it).
+    double sigma_pi_corr = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Every finished result, or those of one campaign (an unknown campaign name is an error naming the

@@ -1,6 +1,7 @@
 #include "store/ResultStore.hpp"
 #include "store/UtcTime.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <system_error>
@@ -25,7 +26,7 @@ std::string resultColumnsDdl() {
 // keeps its place, and takes nu from the results of a constant-pressure task (tasks.nu is the
 // volume fraction it was prepared at).
 std::string resultsViewSql(std::int64_t version) {
-    const bool v2 = version >= 2;
+    const bool v2 = version >= 2, v6 = version >= 6;
     return std::string(
                "CREATE VIEW results AS\nSELECT c.name AS campaign, t.law, t.n, t.eta, t.dt, ") +
            (v2 ? "CASE WHEN t.ensemble = 'constant-pressure' THEN r.nu ELSE t.nu END AS nu"
@@ -38,7 +39,8 @@ std::string resultsViewSql(std::int64_t version) {
        r.sigma_neff, r.pi_neff, r.errors_converged,
        r.inertial_number, r.inertial_number_err, r.friction, r.friction_err,
        t.equilibrate_strain, t.production_strain, t.key AS task_key, t.hash AS task_hash)sql" +
-           (v2 ? ",\n       t.ensemble, t.pi_target, r.nu_err" : "") + R"sql(
+           (v2 ? ",\n       t.ensemble, t.pi_target, r.nu_err" : "") +
+           (v6 ? ",\n       r.sigma_pi_corr" : "") + R"sql(
 FROM task_results r JOIN tasks t ON t.id = r.task_id
 JOIN campaign_tasks ct ON ct.task_id = t.id JOIN campaigns c ON c.id = ct.campaign_id;
 )sql";
@@ -166,6 +168,19 @@ UPDATE meta SET value = '5' WHERE key = 'schema_version';
 PRAGMA user_version = 5;
 )sql";
 
+// Version 5 -> 6: the correlation coefficient of the errors of Sigma and Pi of each run
+// (engine/BlockingCovariance.hpp), appended to task_results and to the results view; NULL for the
+// results of earlier versions and of runs continued from a checkpoint that lacked it.
+std::string migrationV6Sql() {
+    return R"sql(
+ALTER TABLE task_results ADD COLUMN sigma_pi_corr REAL;
+DROP VIEW results;
+)sql" + resultsViewSql(6) +
+           R"sql(UPDATE meta SET value = '6' WHERE key = 'schema_version';
+PRAGMA user_version = 6;
+)sql";
+}
+
 // The CPU time of the whole run carried over its checkpoints (parameter ?9) when the run file
 // knew it: it replaces the sum, which a killed segment left unknown. Else adds a segment's CPU
 // time (parameter ?2) to tasks.cpu_s, which stays NULL (unknown) once a segment was not measured:
@@ -281,6 +296,7 @@ void ResultStore::checkSchema(bool may_create) {
         m_db->exec(kMigrationV3Sql);
         m_db->exec(kMigrationV4Sql);
         m_db->exec(kMigrationV5Sql);
+        m_db->exec(migrationV6Sql());
         tx.commit();
         m_schema_version = kSchemaVersion;
         return;
@@ -302,7 +318,8 @@ void ResultStore::checkSchema(bool may_create) {
         if (version < 2) m_db->exec(migrationV2Sql());
         if (version < 3) m_db->exec(kMigrationV3Sql);
         if (version < 4) m_db->exec(kMigrationV4Sql);
-        m_db->exec(kMigrationV5Sql);
+        if (version < 5) m_db->exec(kMigrationV5Sql);
+        m_db->exec(migrationV6Sql());
         tx.commit();
         m_schema_version = kSchemaVersion;
     }
@@ -509,8 +526,9 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
         marks += ", ?, ?, ?";
     }
     cols += ", strain, steps, samples, errors_converged, inertial_number, inertial_number_err, "
-            "friction, friction_err, particle_steps_per_s, recorded_at, nu, nu_err, nu_neff";
-    marks += ", ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?";
+            "friction, friction_err, particle_steps_per_s, recorded_at, nu, nu_err, nu_neff, "
+            "sigma_pi_corr";
+    marks += ", ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?";
     sql::Transaction tx(*m_db);
     auto st =
         m_db->prepare("INSERT OR REPLACE INTO task_results(" + cols + ") VALUES (" + marks + ")");
@@ -529,15 +547,19 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     if (r.nu) converged = converged && r.nu->converged;
     const Estimate& sig = r[kSigma];
     const Estimate& pi = r[kPi];
-    // I = Gamma / sqrt(Pi) and mu = Sigma / Pi; errors propagated to first order, treating the
-    // errors of Sigma and Pi as independent (their positive correlation makes mu's a bound).
+    // I = Gamma / sqrt(Pi) and mu = Sigma / Pi; errors propagated to first order, with the
+    // correlation rho of the errors of Sigma and Pi (independent when it is unknown, which makes
+    // mu's error a bound: rho > 0 in every run we measured).
+    //   (d mu / mu)^2 = e_s^2 + e_p^2 - 2 rho e_s e_p,  e = relative errors
+    const double rho = std::isfinite(r.sigma_pi_correlation) ? r.sigma_pi_correlation : 0.0;
     std::optional<double> inertial, inertial_err, friction, friction_err;
     if (pi.mean > 0.0) {
         inertial = gamma / std::sqrt(pi.mean);
         inertial_err = finite(*inertial * 0.5 * pi.error / pi.mean);
         friction = sig.mean / pi.mean;
-        friction_err =
-            finite(std::abs(*friction) * std::hypot(sig.error / sig.mean, pi.error / pi.mean));
+        const double es = sig.error / sig.mean, ep = pi.error / pi.mean;
+        friction_err = finite(std::abs(*friction) *
+                              std::sqrt(std::max(0.0, es * es + ep * ep - 2.0 * rho * es * ep)));
     }
     st.bind(k++, r.strain);
     st.bind(k++, static_cast<std::int64_t>(r.steps));
@@ -551,6 +573,7 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     st.bind(k++, r.nu ? finite(r.nu->mean) : std::nullopt);
     st.bind(k++, r.nu ? finite(r.nu->error) : std::nullopt);
     st.bind(k++, r.nu ? std::optional<double>(r.nu->effective_samples) : std::nullopt);
+    st.bind(k++, finite(r.sigma_pi_correlation));
     st.run();
     auto up = m_db->prepare(std::string("UPDATE tasks SET status = 'done', error = NULL, "
                                         "finished_at = ?1, wall_s = coalesce(wall_s, 0) + ?3, ") +

@@ -17,7 +17,7 @@ namespace jamsweep {
 
 // 2 adds constant-pressure tasks, 3 the processes table, 4 processes.machine, 5 tasks.cpu_s; an
 // older database is migrated when opened for writing (docs/schema.md).
-inline constexpr std::int64_t kSchemaVersion = 5;
+inline constexpr std::int64_t kSchemaVersion = 6;
 inline constexpr std::int64_t kApplicationId = 0x4A4D5357; // "JMSW"
 
 enum class TaskStatus { Pending, Running, Done, Failed };
@@ -115,7 +115,7 @@ public:
 
     sql::Database& database() noexcept { return *m_db; }
     const std::filesystem::path& path() const noexcept { return m_path; }
-    // The file's schema version: kSchemaVersion, or older (1 to 4) for a file opened read-only.
+    // The file's schema version: kSchemaVersion, or older (1 to 5) for a file opened read-only.
     std::int64_t schemaVersion() const noexcept { return m_schema_version; }
     // <db stem>.runs/ beside the database: the HDF5 run files.
     std::filesystem::path runsDirectory() const;

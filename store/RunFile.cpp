@@ -262,6 +262,8 @@ constexpr std::array<Field<BarostatSnapshot, double>, 3> kBarostatScalars = {{
     {"barostat_dilation", &BarostatSnapshot::dilation},
 }};
 constexpr const char* kNuName = "nu"; // /observables/nu and /checkpoint/stats/nu, layout 2
+// Optional in either layout: checkpoints written before it existed lack it.
+constexpr const char* kSigmaPiName = "sigma_pi_comoment"; // /checkpoint/stats/sigma_pi_comoment
 
 // A member added to the snapshot (or the report or a level) must be added to the tables above,
 // to the level record and to docs/runfile.md; these catch the change at compile time.
@@ -275,7 +277,8 @@ static_assert(sizeof(SimulationSnapshot) ==
               sizeof(ParticleState) + 3 * sizeof(DoubleArray) +
                   kListArrays.size() * sizeof(IndexArray) + kDoubleScalars.size() * sizeof(double) +
                   kCountScalars.size() * 8 + sizeof(SimulationSnapshot::stats) +
-                  sizeof(RelaxationReport) + sizeof(std::optional<BarostatSnapshot>));
+                  sizeof(SimulationSnapshot::sigma_pi_comoment) + sizeof(RelaxationReport) +
+                  sizeof(std::optional<BarostatSnapshot>));
 
 constexpr const char* kLayoutAttribute = "jamsweep_run_file";
 constexpr const char* kCreator = "jamsweep";
@@ -444,6 +447,9 @@ void writeCheckpoint(hid_t file, const SimulationSnapshot& snap) {
         const std::string name(kObservableNames[o]);
         writeLevels(stats.id(), name, snap.stats[o], "/checkpoint/stats/" + name);
     }
+    if (snap.sigma_pi_comoment)
+        writeDataset(stats.id(), kSigmaPiName, *snap.sigma_pi_comoment,
+                     std::string("/checkpoint/stats/") + kSigmaPiName);
     if (!snap.barostat) return;
     for (const auto& [name, member] : kBarostatScalars)
         writeAttribute(g, name, (*snap.barostat).*member, "/checkpoint");
@@ -771,6 +777,9 @@ SimulationSnapshot readCheckpoint(hid_t file, std::int64_t layout) {
         const std::string name(kObservableNames[o]);
         snap.stats[o] = readLevels(stats.id(), name, "/checkpoint/stats/" + name);
     }
+    const std::string sigma_pi_where = std::string("/checkpoint/stats/") + kSigmaPiName;
+    if (hasLink(stats.id(), kSigmaPiName, sigma_pi_where))
+        snap.sigma_pi_comoment = readDataset<double>(stats.id(), kSigmaPiName, sigma_pi_where);
     if (layout >= RunFile::kLayoutVersion) {
         BarostatSnapshot b;
         for (const auto& [name, member] : kBarostatScalars)

@@ -12,7 +12,7 @@ static_assert(std::endian::native == std::endian::little,
               "farm messages carry native bytes; ranks are assumed little endian");
 // A member added to one of these must be added to its encoding below (then update the size).
 static_assert(sizeof(SimulationConfig) == 120, "SimulationConfig changed: update FarmMessage.cpp");
-static_assert(sizeof(SimulationResult) == 504, "SimulationResult changed: update FarmMessage.cpp");
+static_assert(sizeof(SimulationResult) == 512, "SimulationResult changed: update FarmMessage.cpp");
 static_assert(sizeof(Estimate) == 40, "Estimate changed: update FarmMessage.cpp");
 static_assert(sizeof(RelaxationReport) == 24, "RelaxationReport changed: update FarmMessage.cpp");
 
@@ -127,6 +127,7 @@ void putResult(Writer& w, const SimulationResult& s) {
     w.put(s.preparation.max_overlap);
     w.put(static_cast<std::uint8_t>(s.nu.has_value()));
     if (s.nu) putEstimate(w, *s.nu);
+    w.put(s.sigma_pi_correlation);
 }
 
 SimulationResult getResult(Reader& r) {
@@ -146,6 +147,7 @@ SimulationResult getResult(Reader& r) {
     s.preparation.max_force = r.get<double>();
     s.preparation.max_overlap = r.get<double>();
     if (r.get<std::uint8_t>() != 0) s.nu = getEstimate(r);
+    s.sigma_pi_correlation = r.get<double>();
     return s;
 }
 

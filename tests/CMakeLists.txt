@@ -4,6 +4,7 @@ add_library(jamsweep_test_cleanup OBJECT TempDirCleanup.cpp)
 target_link_libraries(jamsweep_test_cleanup PRIVATE GTest::gtest)
 add_executable(engine_tests
     engine/BlockingAccumulatorTest.cpp
+    engine/BlockingCovarianceTest.cpp
     engine/ConservationTest.cpp
     engine/ConstantPressureTest.cpp
     engine/ContactForcesTest.cpp

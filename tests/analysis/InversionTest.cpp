@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "analysis/Inversion.hpp"
 
@@ -131,4 +132,80 @@ TEST(Inversion, AFallFarFromTheTargetDoesNotStopTheInversion) {
             EXPECT_NEAR(noisy[i].nu, 0.633, 2e-4);
             EXPECT_NEAR(noisy[i].nu, clean[i].nu, 2e-4);
         }
+}
+
+namespace {
+
+// Every point with the correlation rho between the errors of Sigma and Pi (NaN: unknown).
+ModelTable correlatedTable(double rho, double nu_step = 0.005) {
+    ModelTable t = table(nu_step);
+    for (StatePoint& p : t.points)
+        p.sigma_pi_corr = rho;
+    return t;
+}
+
+} // namespace
+
+TEST(Inversion, TheSigmaPiCorrelationEntersTheFrictionErrorAsThePropagationSays) {
+    // Here ln Sigma = const + 0.9 ln Pi at fixed Gamma, so S / P = 0.9 exactly, and with e_s = e_p
+    // = 1%: err(rho)^2 = err(0)^2 - 2 (0.9) rho 1e-4 (relative errors); nu's error is Pi's alone.
+    const double target = 0.014;
+    const auto independent = invertAtPressure(correlatedTable(0.0), target);
+    const auto unknown = invertAtPressure(correlatedTable(std::nan("")), target);
+    const auto correlated = invertAtPressure(correlatedTable(0.9), target);
+    ASSERT_EQ(correlated.size(), independent.size());
+    int checked = 0;
+    for (std::size_t i = 0; i < correlated.size(); ++i) {
+        const InversionPoint &c = correlated[i], &z = independent[i];
+        if (c.status != InversionStatus::Ok) continue;
+        ++checked;
+        EXPECT_NEAR(c.sigma_pi_corr, 0.9, 1e-12);
+        EXPECT_TRUE(std::isnan(unknown[i].sigma_pi_corr));
+        EXPECT_EQ(unknown[i].friction_err, z.friction_err) << "unknown counts as independent";
+        EXPECT_EQ(c.nu_err, z.nu_err);
+        EXPECT_EQ(c.friction, z.friction);
+        const double rel0 = z.friction_err / z.friction, rel = c.friction_err / c.friction;
+        EXPECT_NEAR(rel * rel, rel0 * rel0 - 2 * 0.9 * 0.9 * 1e-4, 2e-3 * rel0 * rel0);
+        EXPECT_LT(rel, 0.6 * rel0);
+        EXPECT_NEAR(c.sigma_err / c.sigma, rel, 1e-15);
+    }
+    EXPECT_EQ(checked, 3);
+}
+
+TEST(Inversion, WithCorrelatedNoiseTheErrorOfSigmaOverPMatchesItsScatter) {
+    // 400 tables with Sigma and Pi each drawn with 1% Gaussian noise, correlated by 0.9 at every
+    // point, as the runs' are: the scatter of the inverted ln(sigma/p) about the truth, in units of
+    // the reported error, must be about 1 when the correlation is used, and far below 1 when the
+    // errors are combined as independent (the bound the analysis falls back to).
+    const double target = 0.014, rho = 0.9;
+    std::mt19937_64 rng(42);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    double pull2 = 0, pull2_independent = 0;
+    int n = 0;
+    for (int rep = 0; rep < 400; ++rep) {
+        ModelTable t = correlatedTable(rho, 0.01);
+        for (StatePoint& p : t.points) {
+            const double a = gauss(rng), b = rho * a + std::sqrt(1 - rho * rho) * gauss(rng);
+            p.sigma.value *= 1 + 0.01 * a;
+            p.pi.value *= 1 + 0.01 * b;
+        }
+        ModelTable u = t;
+        for (StatePoint& p : u.points)
+            p.sigma_pi_corr = std::nan("");
+        const auto with = invertAtPressure(t, target), without = invertAtPressure(u, target);
+        for (std::size_t i = 0; i < with.size(); ++i) {
+            if (with[i].status != InversionStatus::Ok || with[i].gamma != 1e-3) continue;
+            const double truth = 0.3 * std::pow(with[i].inertial, 0.2);
+            const double d = std::log(with[i].friction / truth);
+            pull2 += std::pow(d / (with[i].friction_err / with[i].friction), 2);
+            pull2_independent += std::pow(d / (without[i].friction_err / without[i].friction), 2);
+            ++n;
+        }
+    }
+    ASSERT_GT(n, 300);
+    const double rms = std::sqrt(pull2 / n), rms_independent = std::sqrt(pull2_independent / n);
+    RecordProperty("rms_pull", std::to_string(rms) + " " + std::to_string(rms_independent));
+    EXPECT_GT(rms, 0.8) << "the correlated error is not too large";
+    EXPECT_LT(rms, 1.2) << "nor too small";
+    EXPECT_LT(rms_independent, 0.6) << "the independent sum overstates it";
 }

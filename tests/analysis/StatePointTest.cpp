@@ -80,3 +80,29 @@ TEST(StatePoint, CountsTheRunsWhoseErrorsDidNotConverge) {
     EXPECT_EQ(tables[0].points[0].runs, 3);
     EXPECT_EQ(tables[0].points[0].unconverged_runs, 2);
 }
+
+TEST(StatePoint, TheSigmaPiCorrelationOfRepeatedRunsIsThatOfTheirPropagatedErrors) {
+    // errors (sigma, pi): run 1 (0.1, 0.2) with rho 0.8, run 2 (0.3, 0.6) with rho 0.5:
+    // (0.8 * 0.02 + 0.5 * 0.18) / sqrt((0.01 + 0.09) (0.04 + 0.36)) = 0.106 / 0.2 = 0.53
+    ResultRecord a = record(0.64, 1e-3, 10.0, 0.1, 1), b = record(0.64, 1e-3, 10.0, 0.3, 2);
+    a.sigma_pi_corr = 0.8, b.sigma_pi_corr = 0.5;
+    const auto both = buildModelTables({a, b});
+    EXPECT_NEAR(both[0].points[0].sigma_pi_corr, 0.53, 1e-12);
+    b.sigma_pi_corr = std::nan("");
+    EXPECT_TRUE(std::isnan(buildModelTables({a, b})[0].points[0].sigma_pi_corr))
+        << "unknown unless every run has one";
+    EXPECT_NEAR(buildModelTables({a})[0].points[0].sigma_pi_corr, 0.8, 1e-15);
+}
+
+TEST(StatePoint, ADirectRunsFrictionErrorUsesItsSigmaPiCorrelation) {
+    DirectPoint d;
+    d.gamma = 1e-3;
+    d.sigma = {0.2, 0.002}; // 1%
+    d.pi = {1.0, 0.02};     // 2%
+    EXPECT_NEAR(d.friction().error, 0.2 * std::hypot(0.01, 0.02), 1e-15) << "unknown";
+    d.sigma_pi_corr = 0.75;
+    EXPECT_NEAR(d.friction().error, 0.2 * std::sqrt(1e-4 + 4e-4 - 2 * 0.75 * 2e-4), 1e-15);
+    d.sigma_pi_corr = 1.0;
+    d.sigma.error = 0.004; // fully correlated, equal relative errors: sigma/p is exact
+    EXPECT_NEAR(d.friction().error, 0.0, 1e-12);
+}

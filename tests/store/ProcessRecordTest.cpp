@@ -64,10 +64,11 @@ TEST(ProcessRecord, AVersion2DatabaseIsMigratedInPlaceAndKeepsItsResults) {
     }
     {
         ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
-        EXPECT_EQ(store.schemaVersion(), 5);
+        EXPECT_EQ(store.schemaVersion(), kSchemaVersion);
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 5);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 5);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), kSchemaVersion);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"),
+                  kSchemaVersion);
         EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         auto st = d.prepare("SELECT sigma, campaign FROM results");
         ASSERT_TRUE(st.step());
@@ -101,7 +102,7 @@ TEST(ProcessRecord, AVersion3DatabaseGetsTheMachineColumnAndKeepsItsProcesses) {
     EXPECT_EQ(readBytes(dir / "old.sqlite"), before);
     {
         ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
-        EXPECT_EQ(store.schemaVersion(), 5);
+        EXPECT_EQ(store.schemaVersion(), kSchemaVersion);
         EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM results"), 1);
         ProcessInfo info;
         info.machine = "Test CPU @ 1 GHz, 3 CPUs";
@@ -138,7 +139,7 @@ TEST(ProcessRecord, AVersion4DatabaseGetsTheCpuTimeColumnUnknownForItsTasks) {
     EXPECT_EQ(readBytes(dir / "old.sqlite"), before);
     {
         ResultStore store = ResultStore::openForWriting(dir / "old.sqlite");
-        EXPECT_EQ(store.schemaVersion(), 5);
+        EXPECT_EQ(store.schemaVersion(), kSchemaVersion);
         EXPECT_EQ(store.database().queryInt(
                       "SELECT count(*) FROM tasks WHERE cpu_s IS NULL AND wall_s > 0"),
                   2);

@@ -10,6 +10,7 @@
 
 #include "StoreTestFiles.hpp"
 #include "engine/Error.hpp"
+#include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "store/TaskListing.hpp"
 
@@ -229,6 +230,37 @@ TEST(ResultStore, RoundTripsTasksAndResultsThroughTheResultsView) {
     EXPECT_EQ(check.getText(0), "ok");
 }
 
+TEST(ResultStore, TheSigmaPiCorrelationIsStoredAndNarrowsTheFrictionError) {
+    const fs::path dir = test::freshStoreDir("correlation");
+    const fs::path db = dir / "c.sqlite";
+    {
+        ResultStore store = ResultStore::openForWriting(db);
+        const auto c = store.upsertCampaign("one", "one.toml", "text", "hash");
+        const auto known = store.addTask(c, spec("k1", 0.63, 1e-2));
+        const auto unknown = store.addTask(c, spec("k2", 0.64, 1e-2));
+        SimulationResult r = fakeResult(0.003, 0.0125); // relative errors 0.01 and 0.02
+        r.sigma_pi_correlation = 0.8;
+        store.markRunning(known, "host", "v1");
+        store.markDone(known, r, 1.0);
+        store.markRunning(unknown, "host", "v1");
+        store.markDone(unknown, fakeResult(0.003, 0.0125), 1.0); // correlation NaN
+    }
+    ResultStore ro = ResultStore::openForReading(db);
+    auto st = ro.database().prepare(
+        "SELECT sigma_pi_corr, friction_err, sigma_pi_corr IS NULL FROM results ORDER BY nu");
+    ASSERT_TRUE(st.step());
+    EXPECT_EQ(st.getDouble(0), 0.8);
+    // (d mu / mu)^2 = e_s^2 + e_p^2 - 2 rho e_s e_p
+    EXPECT_NEAR(st.getDouble(1), 0.24 * std::sqrt(1e-4 + 4e-4 - 2 * 0.8 * 0.01 * 0.02), 1e-15);
+    ASSERT_TRUE(st.step());
+    EXPECT_EQ(st.getInt(2), 1) << "unknown is NULL, not 0";
+    EXPECT_NEAR(st.getDouble(1), 0.24 * std::hypot(0.01, 0.02), 1e-15) << "independent";
+    const auto records = readResults(ro);
+    ASSERT_EQ(records.size(), 2u);
+    EXPECT_EQ(records[0].sigma_pi_corr, 0.8);
+    EXPECT_TRUE(std::isnan(records[1].sigma_pi_corr));
+}
+
 TEST(ResultStore, InterruptedTasksReturnToPending) {
     const fs::path db = test::freshStoreDir("interrupt") / "c.sqlite";
     ResultStore store = ResultStore::openForWriting(db);
@@ -421,19 +453,21 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
     }
     {
         ResultStore store = ResultStore::openForWriting(old_db);
-        // through 2 (constant pressure), 3 (processes) and 4 (their machine) to 5 (CPU times)
-        EXPECT_EQ(store.schemaVersion(), 5);
+        // through 2 (constant pressure), 3 (processes), 4 (their machine) and 5 (CPU times) to 6
+        // (the Sigma-Pi correlation)
+        EXPECT_EQ(store.schemaVersion(), kSchemaVersion);
         sql::Database& d = store.database();
-        EXPECT_EQ(d.queryInt("PRAGMA user_version"), 5);
-        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"), 5);
+        EXPECT_EQ(d.queryInt("PRAGMA user_version"), kSchemaVersion);
+        EXPECT_EQ(d.queryInt("SELECT value FROM meta WHERE key = 'schema_version'"),
+                  kSchemaVersion);
         EXPECT_EQ(d.queryInt("SELECT count(*) FROM processes"), 0);
         // every v1 column in its place, the new ones appended
         std::vector<std::string> expected = v1_columns;
-        expected.insert(expected.end(), {"ensemble", "pi_target", "nu_err"});
+        expected.insert(expected.end(), {"ensemble", "pi_target", "nu_err", "sigma_pi_corr"});
         EXPECT_EQ(columnsOf(d, "results"), expected);
-        // the old task is a constant-volume one, its result intact
+        // the old task is a constant-volume one, its result intact, its correlation unknown
         auto st = d.prepare("SELECT nu, sigma, ensemble, pi_target IS NULL, nu_err IS NULL, "
-                            "task_key FROM results");
+                            "task_key, sigma_pi_corr IS NULL FROM results");
         ASSERT_TRUE(st.step());
         EXPECT_EQ(st.getDouble(0), 0.64);
         EXPECT_EQ(st.getDouble(1), 0.5);
@@ -441,6 +475,7 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
         EXPECT_EQ(st.getInt(3), 1);
         EXPECT_EQ(st.getInt(4), 1);
         EXPECT_EQ(st.getText(5), "k-old");
+        EXPECT_EQ(st.getInt(6), 1);
         EXPECT_FALSE(st.step());
         const auto tasks = store.campaignTasks(1);
         ASSERT_EQ(tasks.size(), 1u);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -77,6 +78,9 @@ bool sameLevels(const std::vector<BlockingAccumulator::Level>& a,
     check(sameBits(a.list_builds, b.list_builds), "list_builds");
     for (int o = 0; o < kObservableCount; ++o)
         check(sameLevels(a.stats[o], b.stats[o]), kObservableNames[o].data());
+    check(a.sigma_pi_comoment.has_value() == b.sigma_pi_comoment.has_value(), "sigma_pi_comoment");
+    if (a.sigma_pi_comoment && b.sigma_pi_comoment)
+        check(sameBits(*a.sigma_pi_comoment, *b.sigma_pi_comoment), "sigma_pi_comoment");
     check(sameBits(a.preparation.iterations, b.preparation.iterations), "preparation.iterations");
     check(sameBits(a.preparation.max_force, b.preparation.max_force), "preparation.max_force");
     check(sameBits(a.preparation.max_overlap, b.preparation.max_overlap),
@@ -223,6 +227,8 @@ TEST_F(RunFileTest, RealSnapshotRoundTripsBitwise) {
     ASSERT_GT(run.snapshot.since_build, 0.0); // not a rebuild step: the displacements are nonzero
     for (int o = 0; o < kObservableCount; ++o)
         ASSERT_GT(run.snapshot.stats[o].size(), 2u);
+    ASSERT_TRUE(run.snapshot.sigma_pi_comoment.has_value());
+    ASSERT_EQ(run.snapshot.sigma_pi_comoment->size(), run.snapshot.stats[kSigma].size());
     ASSERT_GT(run.snapshot.preparation.iterations, 0);
 
     const fs::path path = m_dir / "run.h5";
@@ -255,8 +261,34 @@ TEST_F(RunFileTest, ContinuingFromTheFileIsBitwiseTheUninterruptedRun) {
         EXPECT_EQ(a.samples, b.samples) << kObservableNames[o];
         EXPECT_EQ(a.converged, b.converged) << kObservableNames[o];
     }
+    ASSERT_TRUE(std::isfinite(run.whole.sigma_pi_correlation));
+    EXPECT_TRUE(sameBits(result.sigma_pi_correlation, run.whole.sigma_pi_correlation));
     // The samples before the checkpoint (from the file) and after it make up the whole series.
     EXPECT_TRUE(sameSeries(back.series, run.whole_series));
+}
+
+// A checkpoint written before the Sigma-Pi co-moments were kept reads back without them; the run
+// continues, with its correlation unknown.
+TEST_F(RunFileTest, ACheckpointWithoutTheSigmaPiCoMomentsReadsBackWithoutThem) {
+    const EngineRun& run = engineRun();
+    SimulationSnapshot old = run.snapshot;
+    old.sigma_pi_comoment.reset();
+    const fs::path path = m_dir / "run.h5";
+    RunFile::write(path, someParameters(), run.series, &old);
+    {
+        const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        ASSERT_GE(file, 0);
+        EXPECT_EQ(H5Lexists(file, "checkpoint/stats/sigma_pi_comoment", H5P_DEFAULT), 0);
+        H5Fclose(file);
+    }
+    const RunFileContents back = RunFile::read(path);
+    ASSERT_TRUE(back.checkpoint.has_value());
+    EXPECT_FALSE(back.checkpoint->sigma_pi_comoment.has_value());
+    EXPECT_TRUE(sameSnapshot(*back.checkpoint, old));
+    Simulation continued(run.config, *back.checkpoint);
+    const SimulationResult result = continued.run();
+    EXPECT_TRUE(std::isnan(result.sigma_pi_correlation));
+    EXPECT_TRUE(sameBits(result[kSigma].error, run.whole[kSigma].error));
 }
 
 TEST_F(RunFileTest, AFileWithoutCheckpointHasNone) {
@@ -332,6 +364,7 @@ TEST_F(RunFileTest, LayoutFollowsTheDocumentation) {
         links.push_back("observables/" + std::string(name) + "/value");
         links.push_back("checkpoint/stats/" + std::string(name));
     }
+    links.push_back("checkpoint/stats/sigma_pi_comoment");
     for (const std::string& link : links)
         EXPECT_GT(H5Lexists(file, link.c_str(), H5P_DEFAULT), 0) << link;
     EXPECT_GT(H5Aexists_by_name(file, "h5md", "version", H5P_DEFAULT), 0);

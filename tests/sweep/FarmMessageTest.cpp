@@ -36,6 +36,7 @@ OutcomeMessage sampleOutcome() {
     o.resumed = true;
     o.resumed_from_version = "v0.1-3-gabc";
     o.resumed_step = 123456789012345ULL;
+    o.result.sigma_pi_correlation = 0.8123456789012345;
     for (std::size_t i = 0; i < o.result.estimates.size(); ++i) {
         Estimate& e = o.result.estimates[i];
         e.mean = 0.1 * static_cast<double>(i) + 1e-17;
@@ -91,7 +92,8 @@ TEST(FarmMessage, OutcomeRoundTripsBitForBit) {
                         {x.box_side, y.box_side},
                         {x.dt, y.dt},
                         {x.preparation.max_force, y.preparation.max_force},
-                        {x.preparation.max_overlap, y.preparation.max_overlap}})
+                        {x.preparation.max_overlap, y.preparation.max_overlap},
+                        {x.sigma_pi_correlation, y.sigma_pi_correlation}})
         EXPECT_TRUE(sameBits(p, q));
     EXPECT_EQ(y.steps, x.steps);
     EXPECT_EQ(y.neighbour_builds, x.neighbour_builds);
