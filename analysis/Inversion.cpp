@@ -137,11 +137,12 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         // ln Sigma and ln Pi in nu), so the errors of Sigma and Pi enter as
         //   e_s^2 + (S/P)^2 e_p^2 - 2 (S/P) cov,  cov = rho e_s e_p,
         // which the correlation of the runs' Sigma and Pi (rho > 0) makes much smaller than the
-        // independent sum. The covariance is interpolated like the errors, and capped at e_s e_p
-        // (|rho| <= 1 after interpolation).
+        // independent sum. The covariance is interpolated like the errors, and kept within
+        // +-e_s e_p (|rho| <= 1 after interpolation).
         const double e_sigma = relativeErrorAt(nu, rel_sigma, r.nu);
         const double s_slope = sigma_of_nu.derivative(r.nu);
-        const double c = std::min(relativeErrorAt(nu, cov, r.nu), e_sigma * e_pi);
+        const double c =
+            std::clamp(relativeErrorAt(nu, cov, r.nu), -e_sigma * e_pi, e_sigma * e_pi);
         const std::size_t j = bracket(nu, r.nu);
         if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0 && e_sigma * e_pi > 0.0)
             r.sigma_pi_corr = c / (e_sigma * e_pi);

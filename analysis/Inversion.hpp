@@ -33,8 +33,8 @@ struct InversionPoint {
     double inertial = 0.0, inertial_err = 0.0;
     double friction = 0.0, friction_err = 0.0; // Sigma / Pi*
     // The correlation of the errors of Sigma and Pi at nu*, interpolated from the bracketing
-    // points; NaN when one of them has none (the errors are then combined as independent there,
-    // which overstates the error of Sigma*).
+    // points; NaN when one of them has none (that point's covariance then counts as 0, which
+    // overstates the error of Sigma*).
     double sigma_pi_corr = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -41,8 +41,9 @@ public:
         b.add(y0);
     }
 
-    // The correlation coefficient of the errors of the two means; NaN with too few samples or
-    // when either series is constant.
+    // The correlation coefficient of the errors of the two means; NaN with fewer than
+    // kMinBlocks blocks at the level (with a handful it says little: with two it is +-1), or when
+    // either series is constant.
     double correlation(const BlockingAccumulator& a, const BlockingAccumulator& b) const {
         const auto ka = a.errorLevel(), kb = b.errorLevel();
         constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -50,7 +51,8 @@ public:
         const std::size_t k = std::max(*ka, *kb);
         if (k >= m_comoment.size() || k >= a.levels().size() || k >= b.levels().size()) return nan;
         const double vx = a.levels()[k].m2, vy = b.levels()[k].m2;
-        if (!(vx > 0.0 && vy > 0.0) || a.levels()[k].count < 2) return nan;
+        if (!(vx > 0.0 && vy > 0.0) || a.levels()[k].count < BlockingAccumulator::kMinBlocks)
+            return nan;
         return std::clamp(m_comoment[k] / std::sqrt(vx * vy), -1.0, 1.0);
     }
 
@@ -60,5 +62,31 @@ public:
 private:
     std::vector<double> m_comoment;
 };
+
+// The correlation of a finished run recomputed from its production samples of Sigma and Pi (for a
+// run continued from a checkpoint that lacked the co-moments): the samples go through fresh
+// accumulators, and the result counts only if those end bitwise equal to the run's own (then it
+// is exactly what the run would have computed); otherwise NaN.
+inline double replayedCorrelation(const std::vector<double>& sigma, const std::vector<double>& pi,
+                                  const std::vector<BlockingAccumulator::Level>& sigma_levels,
+                                  const std::vector<BlockingAccumulator::Level>& pi_levels) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    if (sigma.size() != pi.size()) return nan;
+    BlockingAccumulator a, b;
+    BlockingCovariance cov;
+    for (std::size_t i = 0; i < sigma.size(); ++i)
+        cov.add(a, b, sigma[i], pi[i]);
+    const auto same = [](const std::vector<BlockingAccumulator::Level>& x,
+                         const std::vector<BlockingAccumulator::Level>& y) {
+        if (x.size() != y.size()) return false;
+        for (std::size_t k = 0; k < x.size(); ++k)
+            if (x[k].count != y[k].count || x[k].mean != y[k].mean || x[k].m2 != y[k].m2 ||
+                x[k].has_pending != y[k].has_pending || x[k].pending != y[k].pending)
+                return false;
+        return true;
+    };
+    if (!same(a.levels(), sigma_levels) || !same(b.levels(), pi_levels)) return nan;
+    return cov.correlation(a, b);
+}
 
 } // namespace jamsweep

@@ -83,8 +83,11 @@ Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot&
                    snap.list_offset_at_build, snap.list_builds);
     for (int o = 0; o < kObservableCount; ++o)
         m_stats[o].restore(snap.stats[o]);
-    m_sigma_pi_known = snap.sigma_pi_comoment.has_value();
-    if (m_sigma_pi_known) {
+    // A checkpoint from before the co-moments were kept leaves them unknown, unless it was taken
+    // before production began (nothing to know yet).
+    m_sigma_pi_known = snap.sigma_pi_comoment.has_value() ||
+                       (snap.stats[kSigma].empty() && snap.stats[kPi].empty());
+    if (snap.sigma_pi_comoment) {
         if (snap.sigma_pi_comoment->size() != snap.stats[kSigma].size() ||
             snap.stats[kPi].size() != snap.stats[kSigma].size())
             throw Error(ErrorCode::Storage,

@@ -30,6 +30,9 @@ public:
         double pending = 0.0;
     };
 
+    // The fewest blocks a level needs for its standard error to be used.
+    static constexpr std::uint64_t kMinBlocks = 16;
+
     void add(double value) {
         for (std::size_t k = 0;; ++k) {
             if (k == m_levels.size()) m_levels.emplace_back();
@@ -89,7 +92,6 @@ private:
         const double n = static_cast<double>(base.count);
         const double var0 = base.m2 / (n - 1.0);
         const double se0 = std::sqrt(var0 / n);
-        constexpr std::uint64_t kMinBlocks = 16;
         Choice bound{0, se0, false};
         for (std::size_t k = 0; k < m_levels.size() && m_levels[k].count >= kMinBlocks; ++k) {
             const double se = standardError(m_levels[k]);

@@ -15,8 +15,9 @@
 
 namespace jamsweep {
 
-// 2 adds constant-pressure tasks, 3 the processes table, 4 processes.machine, 5 tasks.cpu_s; an
-// older database is migrated when opened for writing (docs/schema.md).
+// 2 adds constant-pressure tasks, 3 the processes table, 4 processes.machine, 5 tasks.cpu_s, 6
+// task_results.sigma_pi_corr; an older database is migrated when opened for writing
+// (docs/schema.md).
 inline constexpr std::int64_t kSchemaVersion = 6;
 inline constexpr std::int64_t kApplicationId = 0x4A4D5357; // "JMSW"
 

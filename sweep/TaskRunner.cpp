@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <system_error>
 
@@ -142,8 +143,21 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         }
         // The final file keeps the end state as its checkpoint: if the process dies before the
         // database records the result, the rerun finds the task finished and only records it.
-        write(series, sim->snapshot());
+        const SimulationSnapshot end = sim->snapshot();
+        write(series, end);
         out.result = sim->result();
+        // Continued from an older build's checkpoint, which lacked the Sigma-Pi co-moments: the
+        // file's series holds every sample of the run, so they can be recomputed exactly.
+        if (!std::isfinite(out.result.sigma_pi_correlation)) {
+            std::vector<double> sigma, pi;
+            for (std::size_t i = 0; i < series.size(); ++i)
+                if (series.step[i] > sim->equilibrationStepCount()) {
+                    sigma.push_back(series.values[kSigma][i]);
+                    pi.push_back(series.values[kPi][i]);
+                }
+            out.result.sigma_pi_correlation =
+                replayedCorrelation(sigma, pi, end.stats[kSigma], end.stats[kPi]);
+        }
         out.kind = TaskOutcome::Kind::Done;
     } catch (const Error& e) {
         out.kind = TaskOutcome::Kind::Failed;

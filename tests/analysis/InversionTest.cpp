@@ -209,3 +209,28 @@ TEST(Inversion, WithCorrelatedNoiseTheErrorOfSigmaOverPMatchesItsScatter) {
     EXPECT_LT(rms, 1.2) << "nor too small";
     EXPECT_LT(rms_independent, 0.6) << "the independent sum overstates it";
 }
+
+TEST(Inversion, ACorrelationKnownAtOneBracketingPointOnlyNarrowsTheErrorPartly) {
+    // The target falls between nu = 0.64 and 0.645 (Pi 0.01 and 0.0116 at Gamma = 1e-3): rho 0.9
+    // at 0.64, unknown at 0.645. The reported correlation is unknown, and the error lies between
+    // the independent one and the one with rho known at both points.
+    const double target = std::exp(logPi(0.6425, 1e-3));
+    ModelTable partial = correlatedTable(0.9);
+    for (StatePoint& p : partial.points)
+        if (std::abs(p.nu - 0.645) < 1e-9) p.sigma_pi_corr = std::nan("");
+    const auto both = invertAtPressure(correlatedTable(0.9), target);
+    const auto none = invertAtPressure(correlatedTable(std::nan("")), target);
+    const auto half = invertAtPressure(partial, target);
+    int checked = 0;
+    for (std::size_t i = 0; i < half.size(); ++i) {
+        if (half[i].gamma != 1e-3) continue;
+        ASSERT_EQ(half[i].status, InversionStatus::Ok);
+        ASSERT_GT(half[i].nu, 0.64);
+        ASSERT_LT(half[i].nu, 0.645);
+        EXPECT_TRUE(std::isnan(half[i].sigma_pi_corr));
+        EXPECT_GT(half[i].friction_err, both[i].friction_err);
+        EXPECT_LT(half[i].friction_err, none[i].friction_err);
+        ++checked;
+    }
+    EXPECT_EQ(checked, 1);
+}

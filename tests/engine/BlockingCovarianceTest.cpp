@@ -4,6 +4,7 @@
 // simulation's value against a replay of its own samples and across a snapshot.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -125,11 +126,41 @@ TEST(BlockingCovariance, IsUnknownWithTooFewSamplesOrAConstantSeries) {
     BlockingAccumulator a, b;
     BlockingCovariance cov;
     EXPECT_TRUE(std::isnan(cov.correlation(a, b)));
-    cov.add(a, b, 1.0, 2.0);
-    EXPECT_TRUE(std::isnan(cov.correlation(a, b)));
+    Random rng(2);
+    // Below 16 samples no level has the blocks an error needs (with two, rho would be +-1).
+    for (int i = 0; i < 15; ++i) {
+        cov.add(a, b, normal(rng), normal(rng));
+        EXPECT_TRUE(std::isnan(cov.correlation(a, b))) << i + 1 << " samples";
+    }
+    cov.add(a, b, normal(rng), normal(rng));
+    EXPECT_TRUE(std::isfinite(cov.correlation(a, b))) << "16 samples";
+    BlockingAccumulator c, d;
+    BlockingCovariance constant;
     for (int i = 0; i < 100; ++i)
-        cov.add(a, b, 1.0, 2.0 + i);
-    EXPECT_TRUE(std::isnan(cov.correlation(a, b))) << "x is constant";
+        constant.add(c, d, 1.0, 2.0 + i);
+    EXPECT_TRUE(std::isnan(constant.correlation(c, d))) << "x is constant";
+}
+
+TEST(BlockingCovariance, TakesTheCorrelationAtTheCoarserOfTheTwoErrorLevels) {
+    // x is slow (AR(1) 0.995), y mostly white noise with a little of x: their errors come from
+    // different levels, and the correlation must be the block means' at the coarser one.
+    Random rng(4);
+    BlockingAccumulator a, b;
+    BlockingCovariance cov;
+    double s = 0.0;
+    for (std::size_t t = 0; t < (1u << 16); ++t) {
+        s = 0.995 * s + normal(rng);
+        cov.add(a, b, s, 0.05 * s + 3.0 * normal(rng));
+    }
+    const std::size_t ka = *a.errorLevel(), kb = *b.errorLevel();
+    ASSERT_NE(ka, kb) << "the test needs two different levels";
+    const std::size_t k = std::max(ka, kb);
+    const double expected = cov.comoments()[k] / std::sqrt(a.levels()[k].m2 * b.levels()[k].m2);
+    const std::size_t other = std::min(ka, kb);
+    const double at_other =
+        cov.comoments()[other] / std::sqrt(a.levels()[other].m2 * b.levels()[other].m2);
+    EXPECT_EQ(cov.correlation(a, b), expected);
+    EXPECT_GT(std::abs(expected - at_other), 0.05) << "the two levels tell apart";
 }
 
 namespace {
@@ -183,6 +214,17 @@ TEST(BlockingCovariance, SurvivesASnapshotAndIsUnknownAfterOneWithoutIt) {
     old.run();
     EXPECT_TRUE(std::isnan(old.result().sigma_pi_correlation));
     EXPECT_TRUE(sameBits(old.result()[kSigma].error, whole.result()[kSigma].error));
+    // An old checkpoint taken before production began has nothing to miss: the correlation is
+    // known, and bitwise the uninterrupted run's.
+    Simulation early(c);
+    early.advance(early.equilibrationStepCount() / 2);
+    SimulationSnapshot before_production = early.snapshot();
+    ASSERT_TRUE(before_production.stats[kSigma].empty());
+    before_production.sigma_pi_comoment.reset();
+    Simulation from_early(c, before_production);
+    from_early.run();
+    EXPECT_TRUE(
+        sameBits(from_early.result().sigma_pi_correlation, whole.result().sigma_pi_correlation));
     // Co-moments that do not match the blocking levels are refused.
     snap.sigma_pi_comoment = std::vector<double>{1.0};
     EXPECT_THROW(Simulation(c, snap), Error);

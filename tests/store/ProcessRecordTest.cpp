@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "engine/Error.hpp"
 #include "store/ProcessLog.hpp"
 #include "store/ProcessRecord.hpp"
+#include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "store/UtcTime.hpp"
 
@@ -135,6 +137,10 @@ TEST(ProcessRecord, AVersion4DatabaseGetsTheCpuTimeColumnUnknownForItsTasks) {
         ASSERT_EQ(store.status().size(), 1u);
         EXPECT_EQ(store.status()[0].law, "linear");
         EXPECT_EQ(store.status()[0].pending, 1);
+        // its results read with the Sigma-Pi correlation unknown (the column is new in 6)
+        const auto records = readResults(store);
+        ASSERT_EQ(records.size(), 1u);
+        EXPECT_TRUE(std::isnan(records[0].sigma_pi_corr));
     }
     EXPECT_EQ(readBytes(dir / "old.sqlite"), before);
     {

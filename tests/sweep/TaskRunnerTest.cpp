@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -150,5 +151,45 @@ TEST(TaskRunner, TheRunsCpuTimeIsCarriedOverItsCheckpoints) {
     const TaskOutcome old_done = runTask(spec, dir / "old.h5", {});
     ASSERT_EQ(old_done.kind, TaskOutcome::Kind::Done) << old_done.error;
     EXPECT_FALSE(old_done.run_cpu_s.has_value());
+    fs::remove_all(dir);
+}
+
+// A run continued from a checkpoint that lacks the Sigma-Pi co-moments (an older build wrote it)
+// gets its correlation from the samples in its file, bitwise the uninterrupted run's; when the
+// samples do not reproduce the run's accumulators, it stays unknown rather than wrong.
+TEST(TaskRunner, ARunContinuedWithoutTheCoMomentsRecomputesItsCorrelationFromItsSamples) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("jamsweep-taskrunner-rho-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const TaskSpec spec = constantPressureTask();
+    const TaskOutcome whole = runTask(spec, dir / "whole.h5", {});
+    ASSERT_EQ(whole.kind, TaskOutcome::Kind::Done) << whole.error;
+    ASSERT_TRUE(std::isfinite(whole.result.sigma_pi_correlation));
+
+    std::atomic<bool> stop{false};
+    TaskRunOptions options;
+    options.stop = &stop;
+    int chunks = 0;
+    options.progress = [&](double, double) { stop = ++chunks == 3; }; // into production
+    ASSERT_EQ(runTask(spec, dir / "split.h5", options).kind, TaskOutcome::Kind::Interrupted);
+    RunFileContents file = RunFile::read(dir / "split.h5");
+    ASSERT_TRUE(file.checkpoint && file.checkpoint->sigma_pi_comoment);
+    ASSERT_GT(file.checkpoint->step, Simulation(spec.config).equilibrationStepCount());
+    file.checkpoint->sigma_pi_comoment.reset();
+    RunFile::write(dir / "old.h5", file.parameters, file.series, &*file.checkpoint);
+
+    const TaskOutcome old = runTask(spec, dir / "old.h5", {});
+    ASSERT_EQ(old.kind, TaskOutcome::Kind::Done) << old.error;
+    EXPECT_TRUE(old.resumed);
+    EXPECT_TRUE(sameBits(old.result.sigma_pi_correlation, whole.result.sigma_pi_correlation));
+
+    // One production sample of Sigma altered in the file: the replay no longer matches.
+    const std::size_t last = file.series.size() - 1;
+    file.series.values[kSigma][last] *= 1.0 + 1e-12;
+    RunFile::write(dir / "altered.h5", file.parameters, file.series, &*file.checkpoint);
+    const TaskOutcome altered = runTask(spec, dir / "altered.h5", {});
+    ASSERT_EQ(altered.kind, TaskOutcome::Kind::Done) << altered.error;
+    EXPECT_TRUE(std::isnan(altered.result.sigma_pi_correlation));
     fs::remove_all(dir);
 }
