@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces the paper with jamsweep (issue 6): runs, or resumes, the campaigns listed below
-# (campaigns/paper-linear*.toml, paper-hertz*.toml and constant-pressure.toml), then snapshots
-# their databases into docs/results/ and writes the report there.
+# (campaigns/paper-linear*.toml, paper-hertz*.toml and constant-pressure.toml, and the N = 500
+# check finite-size.toml), then snapshots their databases into docs/results/ and writes the report
+# there (and the finite-size comparison, docs/results/finite-size.txt).
 #
 # It takes hours on a small machine (the campaign files work out their cost); interrupt it at any
 # time and run it again: finished tasks are kept, running ones continue from their checkpoints.
@@ -38,7 +39,11 @@ j=build/cli/jamsweep
 campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-linear-topup2
   paper-linear-topup3 paper-hertz
   paper-hertz-seed2 paper-hertz-topup1 paper-hertz-topup2 constant-pressure)
-for c in "${campaigns[@]}"; do
+# Checks that run and are snapshotted with them but stay out of the paper's report (another N):
+# bench/finite_size.py sets finite-size (N = 500) against the paper-linear* runs (N = 1728).
+checks=(finite-size)
+all=("${campaigns[@]}" "${checks[@]}")
+for c in "${all[@]}"; do
   db="campaigns/$c.sqlite"
   if [[ ! -e "$db" && -e "docs/results/$c.sqlite" ]]; then
     echo "reproduce-paper: seeding $db from docs/results/$c.sqlite" >&2
@@ -60,7 +65,7 @@ threads=${threads:-$(nproc)}
 # file extended since its last run gets its new tasks. One that another process is running holds
 # its lock, which would refuse the whole run: it is left to that process.
 open=()
-for c in "${campaigns[@]}"; do
+for c in "${all[@]}"; do
   ((report_only == 0)) || break
   if [[ -e "campaigns/$c.sqlite.lock" ]] && ! flock -n "campaigns/$c.sqlite.lock" true; then
     echo "reproduce-paper: $c is running in another process; left to it" >&2
@@ -92,7 +97,7 @@ if ((background == 1)); then
   echo "reproduce-paper: started ${open[*]} (log $log)" >&2
   # The databases go to docs/results/ every 20 minutes while it runs (and once when it ends): a
   # machine lost before the next --report-only still leaves them in the working tree.
-  nohup scripts/snapshot-results.sh --every 1200 --while "$pid" "${campaigns[@]}" \
+  nohup scripts/snapshot-results.sh --every 1200 --while "$pid" "${all[@]}" \
     >> campaigns/logs/snapshots.txt 2>&1 < /dev/null &
   echo "reproduce-paper: snapshots into docs/results/ every 20 min (campaigns/logs/snapshots.txt)" >&2
   exit 0
@@ -101,12 +106,12 @@ if ((report_only == 0 && ${#open[@]} > 0)); then
   # Cheapest tasks first: an interrupted run still leaves a whole grid's fast end to analyse.
   (cd campaigns && "../$j" run "${open[@]}" --threads "$threads" --order shortest-first)
 fi
-scripts/snapshot-results.sh "${campaigns[@]}" >&2
+scripts/snapshot-results.sh "${all[@]}" >&2
 dbs=()
-for c in "${campaigns[@]}"; do
+for c in "${all[@]}"; do
   [[ -e "docs/results/$c.sqlite" ]] || continue
-  dbs+=("docs/results/$c.sqlite")
   "$j" query "docs/results/$c.sqlite" --format csv > "docs/results/$c-results.csv"
+  [[ " ${checks[*]} " == *" $c "* ]] || dbs+=("docs/results/$c.sqlite")
 done
 done_count=0
 for db in "${dbs[@]}"; do
@@ -117,3 +122,9 @@ if ((done_count == 0)); then
   exit 0
 fi
 "$j" report "${dbs[@]}" --out docs/results
+if [[ -e docs/results/finite-size.sqlite ]]; then
+  linear=(docs/results/paper-linear*.sqlite)
+  bench/finite_size.py --jamsweep "$j" docs/results/finite-size.sqlite "${linear[@]}" \
+    > docs/results/finite-size.txt ||
+    echo "reproduce-paper: no finite-size point is finished at both N yet" >&2
+fi

@@ -260,8 +260,13 @@ TEST(Campaign, ExpandTasksValidatesEachTask) {
 }
 
 TEST(Campaign, TheRepositoryCampaignsParse) {
-    for (const char* file : {"quick.toml", "reference.toml"}) {
-        SCOPED_TRACE(file);
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(kCampaigns))
+        if (entry.path().extension() == ".toml") files.push_back(entry.path().filename());
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 12u); // quick, reference, the paper's and their top-ups
+    for (const auto& file : files) {
+        SCOPED_TRACE(file.string());
         const auto path = kCampaigns / file;
         const Campaign c = loadCampaign(path);
         EXPECT_EQ(c.path, path);
