@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
+#include "store/RunFile.hpp"
 #include "sweep/Campaign.hpp"
 #include "sweep/Progress.hpp"
 
@@ -110,6 +112,29 @@ std::pair<std::int64_t, double> retriable(ResultStore& store, const StoredCampai
     return {st.getInt(0), st.getDouble(1)};
 }
 
+// The particle-steps that the checkpoints of a campaign's unfinished tasks already hold, which a
+// resumed run does not redo, and how many tasks have one. A run file that cannot be read, or that
+// belongs to another task, counts as no progress.
+std::pair<std::int64_t, double> checkpointed(ResultStore& store, const StoredCampaign& c) {
+    std::int64_t tasks = 0;
+    double steps = 0.0;
+    for (const TaskRow& t : store.campaignTasks(c.id)) {
+        if (t.status != TaskStatus::Pending && t.status != TaskStatus::Running) continue;
+        const std::filesystem::path path = store.runsDirectory() / t.spec.run_file;
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec)) continue;
+        try {
+            const RunFileProgress p = RunFile::readProgress(path);
+            if (p.task_key != t.spec.key || !p.checkpoint_step || *p.checkpoint_step == 0) continue;
+            ++tasks;
+            steps += std::min(t.spec.cost, static_cast<double>(t.spec.config.n) *
+                                               static_cast<double>(*p.checkpoint_step));
+        } catch (const Error&) {
+        }
+    }
+    return {tasks, steps};
+}
+
 void printFailures(ResultStore& store) {
     // A constant-pressure task is named by its Pi (a v1 database has none).
     const std::string point =
@@ -205,6 +230,7 @@ void addStatusCommand(CLI::App& app) {
         };
         std::vector<Row> all_rows;
         std::map<std::string, LawRate> wall_rates;
+        std::int64_t partial = 0; // unfinished tasks whose checkpoints hold some of their work
         for (ResultStore& store : stores) {
             const std::vector<StoredCampaign> stored = store.campaigns();
             for (CampaignStatus s : store.status()) {
@@ -214,6 +240,9 @@ void addStatusCommand(CLI::App& app) {
                         const auto [count, cost] = retriable(store, c);
                         s.remaining_cost += cost;
                         retry = count;
+                        const auto [with_checkpoint, done_steps] = checkpointed(store, c);
+                        s.remaining_cost = std::max(0.0, s.remaining_cost - done_steps);
+                        partial += with_checkpoint;
                     }
                 LawRate& w = wall_rates[s.law];
                 w.cost += s.done_cost, w.seconds += s.done_wall_s, w.tasks += s.done;
@@ -248,15 +277,19 @@ void addStatusCommand(CLI::App& app) {
                           law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s");
             measured += buf;
         }
+        const std::string from_checkpoints =
+            partial > 0
+                ? ", less what the checkpoints of " + std::to_string(partial) + " of them hold"
+                : ", counted whole (none has a checkpoint)";
         std::printf(
-            "(left: the expected particle-steps of the pending and running tasks%s, counted "
-            "whole; ETA: on %d core%s at the particle-steps per CPU-second of the last %d "
-            "finished tasks of each law%s%s)\n",
+            "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
+            "core%s at the particle-steps per CPU-second of the last %d finished tasks of each "
+            "law%s%s)\n",
             total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
                                " failed ones the next run retries (attempts below max_attempts)")
                                   .c_str()
                             : "",
-            cores, cores == 1 ? "" : "s", kRateTasks,
+            from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", kRateTasks,
             measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
                                "on, and kept over a killed process from build 40c5ffa on)"
                              : (": " + measured).c_str(),

@@ -823,6 +823,30 @@ RunFileContents readHdf5(const std::filesystem::path& file_path) {
     return contents;
 }
 
+RunFileProgress readProgressHdf5(const std::filesystem::path& file_path) {
+#if H5_VERSION_GE(1, 12, 0)
+    const htri_t is_hdf5 = H5Fis_accessible(file_path.c_str(), H5P_DEFAULT);
+#else
+    const htri_t is_hdf5 = H5Fis_hdf5(file_path.c_str());
+#endif
+    if (is_hdf5 < 0) fail("cannot open");
+    if (is_hdf5 == 0) throw Failure("not an HDF5 file");
+    Handle fapl = fileAccess();
+    Handle file(H5Fopen(file_path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose,
+                "cannot open as HDF5");
+    checkHeader(file.id());
+    RunFileProgress progress;
+    const RunParameters params = readParameters(file.id());
+    if (const AttributeValue* key = params.find("task_key"))
+        if (const auto* text = std::get_if<std::string>(key)) progress.task_key = *text;
+    if (hasLink(file.id(), "checkpoint", "/checkpoint")) {
+        Handle group = openGroup(file.id(), "checkpoint", "/checkpoint");
+        progress.checkpoint_step = readAttribute<std::uint64_t>(group.id(), "step", "/checkpoint");
+    }
+    file.close("cannot close");
+    return progress;
+}
+
 } // namespace
 
 void RunFile::write(const std::filesystem::path& path, const RunParameters& params,
@@ -858,6 +882,19 @@ void RunFile::write(const std::filesystem::path& path, const RunParameters& para
     try {
         // Makes the rename itself durable.
         syncPath(directory, O_RDONLY | O_DIRECTORY, "written, but cannot sync its directory");
+    } catch (const Failure& f) {
+        throw Error(ErrorCode::Storage, path.string() + ": " + f.what());
+    }
+}
+
+RunFileProgress RunFile::readProgress(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error(ErrorCode::Storage, path.string() + ": no such file");
+    try {
+        const std::lock_guard lock(hdf5Mutex());
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+        return readProgressHdf5(path);
     } catch (const Failure& f) {
         throw Error(ErrorCode::Storage, path.string() + ": " + f.what());
     }

@@ -45,6 +45,12 @@ struct TimeSeries {
     void truncate(std::size_t n);
 };
 
+// How far a run file's task has got, read without its series or arrays (for status).
+struct RunFileProgress {
+    std::string task_key;                         // empty if the file has none
+    std::optional<std::uint64_t> checkpoint_step; // none in a file without a checkpoint
+};
+
 struct RunFileContents {
     RunParameters parameters;
     TimeSeries series;
@@ -64,6 +70,8 @@ public:
     // Throws Error(Storage, "<path>: <reason>") for a missing, corrupt or foreign file. Never
     // modifies the file.
     static RunFileContents read(const std::filesystem::path& path);
+    // The task key and checkpoint step only; throws as read() does.
+    static RunFileProgress readProgress(const std::filesystem::path& path);
 
     // Layout version in the root attribute "jamsweep_run_file"; read() refuses other versions.
     // Version 2 adds the constant-pressure data (/observables/nu, the barostat's state in the

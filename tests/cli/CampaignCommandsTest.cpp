@@ -13,6 +13,7 @@
 
 #include "RunBinary.hpp"
 #include "store/ResultStore.hpp"
+#include "store/RunFile.hpp"
 
 namespace fs = std::filesystem;
 
@@ -414,6 +415,50 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
 // them, so a campaign whose own finished tasks are old and slow gets the newer rate another
 // database measured. The total row is the sum of the rows: marked * when an open row's ETA is at
 // the wall-time rate, and "?" when an open row has no rate at all.
+// A resumed task continues from its checkpoint, so the work left is its cost less what the
+// checkpoint holds; a run file of another task, or none, leaves the cost whole.
+TEST(StatusCommand, TheWorkLeftIsLessWhatTheCheckpointsOfUnfinishedTasksHold) {
+    const fs::path d = freshDir("status-checkpointed");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    fs::copy(smallCampaign() / "small.runs", d / "c.runs", fs::copy_options::recursive);
+    double cost1 = 0, cost2 = 0;
+    std::int64_t n = 0;
+    std::string file1, file2;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        jamsweep::sql::Database& sq = store.database();
+        sq.exec("UPDATE tasks SET status = 'pending' WHERE id IN (1, 2)");
+        auto st = sq.prepare("SELECT cost, n, run_file FROM tasks WHERE id IN (1, 2) ORDER BY id");
+        ASSERT_TRUE(st.step());
+        cost1 = st.getDouble(0), n = st.getInt(1), file1 = st.getText(2);
+        ASSERT_TRUE(st.step());
+        cost2 = st.getDouble(0), file2 = st.getText(2);
+    }
+    // Task 1's checkpoint a quarter of the way; task 2's file replaced by task 1's (foreign).
+    jamsweep::RunFileContents one = jamsweep::RunFile::read(d / "c.runs" / file1);
+    ASSERT_TRUE(one.checkpoint.has_value());
+    const std::uint64_t step = static_cast<std::uint64_t>(cost1 / static_cast<double>(n)) / 4;
+    one.checkpoint->step = step;
+    jamsweep::RunFile::write(d / "c.runs" / file1, one.parameters, one.series, &*one.checkpoint);
+    fs::copy_file(d / "c.runs" / file1, d / "c.runs" / file2, fs::copy_options::overwrite_existing);
+    const double left = cost1 - static_cast<double>(n) * static_cast<double>(step) + cost2;
+    const Outcome o = sh("status " + (d / "c.sqlite").string() + " --threads 1");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_TRUE(std::regex_search(
+        o.out, std::regex("small +2 +0 +2 +0 +" + particleStepsPattern(left) + " ")))
+        << o.out;
+    EXPECT_NE(o.out.find("less what the checkpoints of 1 of them hold"), std::string::npos)
+        << o.out;
+    // Without the run files, both count whole.
+    fs::remove_all(d / "c.runs");
+    const Outcome whole = sh("status " + (d / "c.sqlite").string() + " --threads 1");
+    EXPECT_TRUE(std::regex_search(
+        whole.out, std::regex("small +2 +0 +2 +0 +" + particleStepsPattern(cost1 + cost2) + " ")))
+        << whole.out;
+    EXPECT_NE(whole.out.find("counted whole (none has a checkpoint)"), std::string::npos)
+        << whole.out;
+}
+
 TEST(StatusCommand, TheRateIsPooledOverTheDatabasesAndTheTotalCarriesTheMarks) {
     const fs::path d = freshDir("status-pooled");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");

@@ -299,6 +299,21 @@ TEST_F(RunFileTest, AFileWithoutCheckpointHasNone) {
     EXPECT_FALSE(back.checkpoint.has_value());
     EXPECT_TRUE(sameSeries(back.series, run.series));
     EXPECT_TRUE(sameParameters(back.parameters, someParameters()));
+    const RunFileProgress progress = RunFile::readProgress(path);
+    EXPECT_EQ(progress.task_key, "linear/n256/nu0.62/gamma0.02/seed1");
+    EXPECT_FALSE(progress.checkpoint_step.has_value());
+}
+
+TEST_F(RunFileTest, ProgressReadsTheCheckpointStepAndRefusesWhatReadRefuses) {
+    const EngineRun& run = engineRun();
+    const fs::path path = m_dir / "run.h5";
+    RunFile::write(path, someParameters(), run.series, &run.snapshot);
+    const RunFileProgress progress = RunFile::readProgress(path);
+    ASSERT_TRUE(progress.checkpoint_step.has_value());
+    EXPECT_EQ(*progress.checkpoint_step, run.snapshot.step);
+    EXPECT_THROW(RunFile::readProgress(m_dir / "missing.h5"), Error);
+    std::ofstream(m_dir / "text.h5") << "not hdf5";
+    EXPECT_THROW(RunFile::readProgress(m_dir / "text.h5"), Error);
 }
 
 TEST_F(RunFileTest, ParametersOfAllThreeTypesRoundTripInOrder) {
