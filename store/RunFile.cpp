@@ -802,7 +802,8 @@ SimulationSnapshot readCheckpoint(hid_t file, std::int64_t layout) {
     return snap;
 }
 
-RunFileContents readHdf5(const std::filesystem::path& file_path) {
+// Opens an existing file read-only, refusing one that is not HDF5.
+Handle openForReading(const std::filesystem::path& file_path) {
 #if H5_VERSION_GE(1, 12, 0)
     const htri_t is_hdf5 = H5Fis_accessible(file_path.c_str(), H5P_DEFAULT);
 #else
@@ -811,8 +812,12 @@ RunFileContents readHdf5(const std::filesystem::path& file_path) {
     if (is_hdf5 < 0) fail("cannot open");
     if (is_hdf5 == 0) throw Failure("not an HDF5 file");
     Handle fapl = fileAccess();
-    Handle file(H5Fopen(file_path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose,
-                "cannot open as HDF5");
+    return Handle(H5Fopen(file_path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose,
+                  "cannot open as HDF5");
+}
+
+RunFileContents readHdf5(const std::filesystem::path& file_path) {
+    Handle file = openForReading(file_path);
     const std::int64_t layout = checkHeader(file.id());
     RunFileContents contents;
     contents.parameters = readParameters(file.id());
@@ -824,16 +829,7 @@ RunFileContents readHdf5(const std::filesystem::path& file_path) {
 }
 
 RunFileProgress readProgressHdf5(const std::filesystem::path& file_path) {
-#if H5_VERSION_GE(1, 12, 0)
-    const htri_t is_hdf5 = H5Fis_accessible(file_path.c_str(), H5P_DEFAULT);
-#else
-    const htri_t is_hdf5 = H5Fis_hdf5(file_path.c_str());
-#endif
-    if (is_hdf5 < 0) fail("cannot open");
-    if (is_hdf5 == 0) throw Failure("not an HDF5 file");
-    Handle fapl = fileAccess();
-    Handle file(H5Fopen(file_path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose,
-                "cannot open as HDF5");
+    Handle file = openForReading(file_path);
     checkHeader(file.id());
     RunFileProgress progress;
     const RunParameters params = readParameters(file.id());
