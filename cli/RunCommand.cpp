@@ -173,12 +173,6 @@ std::string resumeHint(const RunOptions& opt) {
 // Runs the targets' campaigns, all databases' open tasks in one sweep; returns the exit code.
 int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     std::vector<std::unique_ptr<DatabaseRun>> dbs = collectDatabases(opt, resume);
-    // The farm matches a worker's late outcome to its task by id, which is only unique within one
-    // database.
-    if (opt.mpi && dbs.size() > 1)
-        throwInvalid("--mpi runs one database at a time, and these targets name " +
-                     std::to_string(dbs.size()) +
-                     ": give them one --db, or submit one job per database");
     // Every lock first: a database another process is running refuses the whole run before any
     // of the others is created, migrated or written.
     std::vector<std::unique_ptr<ProcessLock>> locks;
@@ -357,13 +351,13 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     FarmCoordinator farm(session.size(), fo);
     RunOptions rank0 = opt;
     rank0.command += " (" + std::to_string(session.size()) + " ranks)";
-    // runTargets allows one database under MPI (its sources are that database's open tasks).
-    const int code = runTargets(
-        rank0, resume, [&farm](std::vector<SweepSource> sources, const SweepOptions& so) {
-            SweepReport r = farm.run(*sources.at(0).store, std::move(sources.at(0).tasks), so);
-            r.lost_workers = static_cast<int>(farm.lostWorkers().size());
-            return r;
-        });
+    // Every database's open tasks in one farm run, as in one sweep on threads.
+    const int code = runTargets(rank0, resume,
+                                [&farm](std::vector<SweepSource> sources, const SweepOptions& so) {
+                                    SweepReport r = farm.run(std::move(sources), so);
+                                    r.lost_workers = static_cast<int>(farm.lostWorkers().size());
+                                    return r;
+                                });
     farm.shutdown();
     if (!farm.lostWorkers().empty()) {
         // A worker that stopped answering may never reach MPI_Finalize; everything is recorded,

@@ -116,9 +116,14 @@ struct FarmCoordinator::State {
     FarmOptions options;
     std::vector<Worker> workers; // index = rank; 0 unused
     std::vector<LostWorker> lost;
-    // Tasks of lost workers: never handed out again by this process (another campaign of the
-    // same database may share them), since the lost worker may still be writing their run files.
-    std::set<std::int64_t> given_up;
+    // Tasks of lost workers, by database and id: never handed out again by this process (another
+    // campaign of the same database may share them), since the lost worker may still be writing
+    // their run files.
+    std::set<std::pair<std::string, std::int64_t>> given_up;
+    // The id the next task gets on the wire: unique over every run of this coordinator and every
+    // database (a database's task ids are not), so that a lost worker's late outcome of an
+    // earlier run is never taken for a task of this one.
+    std::int64_t next_wire_id = 1;
     Outbox outbox;
     bool shut_down = false;
 };
@@ -152,17 +157,52 @@ const std::vector<LostWorker>& FarmCoordinator::lostWorkers() const noexcept {
 
 SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
                                  const SweepOptions& opt) {
+    std::vector<SweepSource> sources(1);
+    sources[0].store = &store;
+    sources[0].tasks = std::move(tasks);
+    return run(std::move(sources), opt);
+}
+
+SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOptions& opt) {
     State& s = *m_state;
     SweepReport report;
-    std::erase_if(tasks, [&](const TaskRow& t) { return s.given_up.count(t.id) > 0; });
-    const std::filesystem::path runs = std::filesystem::absolute(store.runsDirectory());
-    orderTasks(tasks, opt.order, [&runs](const TaskRow& t) {
-        std::error_code ec; // unreadable counts as not started: the task then starts afresh
-        return std::filesystem::exists(runs / t.spec.run_file, ec);
-    });
+    // All sources' tasks in one list; source[i] says whose task i is.
+    std::vector<TaskRow> tasks;
+    std::vector<std::size_t> source;
+    std::vector<std::filesystem::path> runs;
+    for (std::size_t k = 0; k < sources.size(); ++k) {
+        runs.push_back(std::filesystem::absolute(sources[k].store->runsDirectory()));
+        const std::string db = sources[k].store->path().string();
+        for (TaskRow& t : sources[k].tasks)
+            if (s.given_up.count({db, t.id}) == 0) {
+                tasks.push_back(std::move(t));
+                source.push_back(k);
+            }
+    }
+    {
+        const std::vector<std::size_t> start = taskStartOrder(tasks, opt.order, [&](std::size_t k) {
+            std::error_code ec; // unreadable counts as not started: the task starts afresh
+            return std::filesystem::exists(runs[source[k]] / tasks[k].spec.run_file, ec);
+        });
+        std::vector<TaskRow> sorted_tasks;
+        std::vector<std::size_t> sorted_source;
+        for (std::size_t k : start) {
+            sorted_tasks.push_back(std::move(tasks[k]));
+            sorted_source.push_back(source[k]);
+        }
+        tasks = std::move(sorted_tasks);
+        source = std::move(sorted_source);
+    }
+    std::vector<std::string> labels;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+        labels.push_back(sources[source[i]].label);
+    auto storeOf = [&](std::size_t i) -> ResultStore& { return *sources[source[i]].store; };
+    // Task i travels as wire id first_wire + i.
+    const std::int64_t first_wire = s.next_wire_id;
+    s.next_wire_id += static_cast<std::int64_t>(tasks.size());
     std::map<std::int64_t, std::size_t> index_of;
     for (std::size_t i = 0; i < tasks.size(); ++i)
-        index_of[tasks[i].id] = i;
+        index_of[first_wire + static_cast<std::int64_t>(i)] = i;
     std::vector<std::atomic<double>> strain_done(tasks.size());
     for (auto& v : strain_done)
         v.store(0.0);
@@ -208,7 +248,7 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
             if (!i) break;
             // A late outcome of a lost worker is still the task's true outcome: its run file is
             // complete, and nobody else ran the task in this run.
-            recordOutcome(store, o.task_id, o.outcome, report);
+            recordOutcome(storeOf(*i), tasks[*i].id, o.outcome, report);
             if (o.outcome.kind == TaskOutcome::Kind::Interrupted) w.stopping = true;
             if (opt.progress) opt.progress->finished(*i, o.outcome);
             break;
@@ -228,8 +268,8 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
             o.kind = TaskOutcome::Kind::Interrupted;
             // Its time on the task is lost with it: the task's CPU time becomes unknown, until a
             // later segment resumes from a checkpoint that carries the run's CPU time.
-            store.markInterrupted(tasks[i].id, 0.0, std::nullopt);
-            s.given_up.insert(tasks[i].id);
+            storeOf(i).markInterrupted(tasks[i].id, 0.0, std::nullopt);
+            s.given_up.insert({storeOf(i).path().string(), tasks[i].id});
             ++report.interrupted;
             if (opt.progress) opt.progress->finished(i, o);
         }
@@ -252,7 +292,7 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
         else
             pause();
     }
-    if (opt.progress) opt.progress->begin(tasks, slots());
+    if (opt.progress) opt.progress->begin(tasks, slots(), labels);
 
     for (;;) {
         bool busy = false;
@@ -276,11 +316,11 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
             }
             if (!best) break;
             const std::size_t i = next++;
-            store.markRunning(tasks[i].id, best->info.host, best->info.code_version);
+            storeOf(i).markRunning(tasks[i].id, best->info.host, best->info.code_version);
             AssignMessage a;
-            a.task_id = tasks[i].id;
+            a.task_id = first_wire + static_cast<std::int64_t>(i);
             a.spec = tasks[i].spec;
-            a.run_file = (runs / tasks[i].spec.run_file).string();
+            a.run_file = (runs[source[i]] / tasks[i].spec.run_file).string();
             a.checkpoint_interval_s = opt.checkpoint_interval_s;
             s.outbox.post(static_cast<int>(best_rank), FarmTag::Assign, encode(a));
             best->held.push_back(i);

@@ -46,6 +46,9 @@ public:
     // options it uses the checkpoint interval, stop and progress); the report's threads are the
     // worker slots. Returns when every task is recorded, given back or lost.
     SweepReport run(ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& options);
+    // The same over several databases, their tasks in one start order (ties in the order of the
+    // sources), each task's outcome recorded in its own database.
+    SweepReport run(std::vector<SweepSource> sources, const SweepOptions& options);
     // Tells the workers to end. Idempotent.
     void shutdown();
     const std::vector<LostWorker>& lostWorkers() const noexcept;

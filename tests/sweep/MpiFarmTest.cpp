@@ -253,23 +253,33 @@ TEST(MpiFarm, SigtermToMpirunCheckpointsAndTheRerunResumes) {
     test::expectBitwiseEqual(test::taskResults(db), ref, 8);
 }
 
-// The farm matches outcomes to tasks by id, unique only within one database: several databases
-// under --mpi are refused before any is created.
-TEST(MpiFarm, SeveralDatabasesAreRefused) {
-    const fs::path dir = makeCampaign("several", kFaults);
-    std::string other =
-        std::regex_replace(slurp(dir / "c.toml"), std::regex("mpi-faults"), "other");
-    std::ofstream(dir / "other.toml") << other;
-    const pid_t job = test::spawnProcess(
-        {JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "2", JAMSWEEP_BINARY,
-         "run", (dir / "c.toml").string(), (dir / "other.toml").string(), "--mpi"},
-        dir / "log.txt");
-    const int code = waitExit(job);
-    const std::string log = slurp(dir / "log.txt");
-    EXPECT_NE(code, 0) << log;
-    EXPECT_NE(log.find("--mpi runs one database at a time, and these targets name 2"),
-              std::string::npos)
-        << log;
-    EXPECT_FALSE(fs::exists(dir / "mpi-faults.sqlite"));
-    EXPECT_FALSE(fs::exists(dir / "other.sqlite"));
+// Several databases in one job: their tasks share the workers, and each outcome lands in its own
+// database, although the two databases number their tasks alike (1, 2, ...): the farm gives every
+// task its own id on the wire. Bit for bit the run without MPI.
+TEST(MpiFarm, SeveralDatabasesRunInOneJobEachTaskRecordedInItsOwn) {
+    const std::string other = std::regex_replace(
+        std::regex_replace(std::string(kSmall), std::regex("mpi-small"), "other"),
+        std::regex("seeds = \\[1, 2\\]"), "seeds = [3]");
+    ASSERT_NE(other.find("seeds = [3]"), std::string::npos);
+    auto both = [&](const fs::path& dir, bool mpi) {
+        std::ofstream(dir / "other.toml") << other;
+        std::vector<std::string> args;
+        if (mpi) args = {JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "3"};
+        args.insert(args.end(), {JAMSWEEP_BINARY, "run", (dir / "c.toml").string(),
+                                 (dir / "other.toml").string(), "--threads", "1"});
+        if (mpi) args.push_back("--mpi");
+        return waitExit(test::spawnProcess(args, dir / "log.txt"));
+    };
+    const fs::path plain = makeCampaign("several-plain", kSmall);
+    ASSERT_EQ(both(plain, false), 0) << slurp(plain / "log.txt");
+    const fs::path farm = makeCampaign("several-farm", kSmall);
+    ASSERT_EQ(both(farm, true), 0) << slurp(farm / "log.txt");
+    const std::string log = slurp(farm / "log.txt");
+    EXPECT_NE(log.find("[other]"), std::string::npos) << "log lines name the database:\n" << log;
+    EXPECT_EQ(count(farm / "mpi-small.sqlite", "status = 'done' AND attempts = 1"), 8) << log;
+    EXPECT_EQ(count(farm / "other.sqlite", "status = 'done' AND attempts = 1"), 4) << log;
+    test::expectBitwiseEqual(test::taskResults(farm / "mpi-small.sqlite"),
+                             test::taskResults(plain / "mpi-small.sqlite"), 8);
+    test::expectBitwiseEqual(test::taskResults(farm / "other.sqlite"),
+                             test::taskResults(plain / "other.sqlite"), 4);
 }
