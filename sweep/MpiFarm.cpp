@@ -166,36 +166,17 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
 SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOptions& opt) {
     State& s = *m_state;
     SweepReport report;
-    // All sources' tasks in one list; source[i] says whose task i is.
-    std::vector<TaskRow> tasks;
-    std::vector<std::size_t> source;
+    // All sources' tasks in one list, but those given up; source[i] says whose task i is.
     std::vector<std::filesystem::path> runs;
-    for (std::size_t k = 0; k < sources.size(); ++k) {
-        runs.push_back(std::filesystem::absolute(sources[k].store->runsDirectory()));
-        const std::string db = sources[k].store->path().string();
-        for (TaskRow& t : sources[k].tasks)
-            if (s.given_up.count({db, t.id}) == 0) {
-                tasks.push_back(std::move(t));
-                source.push_back(k);
-            }
+    for (SweepSource& k : sources) {
+        runs.push_back(std::filesystem::absolute(k.store->runsDirectory()));
+        const std::string db = k.store->path().string();
+        std::erase_if(k.tasks, [&](const TaskRow& t) { return s.given_up.count({db, t.id}) > 0; });
     }
-    {
-        const std::vector<std::size_t> start = taskStartOrder(tasks, opt.order, [&](std::size_t k) {
-            std::error_code ec; // unreadable counts as not started: the task starts afresh
-            return std::filesystem::exists(runs[source[k]] / tasks[k].spec.run_file, ec);
-        });
-        std::vector<TaskRow> sorted_tasks;
-        std::vector<std::size_t> sorted_source;
-        for (std::size_t k : start) {
-            sorted_tasks.push_back(std::move(tasks[k]));
-            sorted_source.push_back(source[k]);
-        }
-        tasks = std::move(sorted_tasks);
-        source = std::move(sorted_source);
-    }
-    std::vector<std::string> labels;
-    for (std::size_t i = 0; i < tasks.size(); ++i)
-        labels.push_back(sources[source[i]].label);
+    MergedTasks merged = mergeSources(sources, opt.order, runs);
+    std::vector<TaskRow>& tasks = merged.tasks;
+    const std::vector<std::size_t>& source = merged.source;
+    const std::vector<std::string>& labels = merged.labels;
     auto storeOf = [&](std::size_t i) -> ResultStore& { return *sources[source[i]].store; };
     // Task i travels as wire id first_wire + i.
     const std::int64_t first_wire = s.next_wire_id;

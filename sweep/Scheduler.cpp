@@ -52,6 +52,30 @@ SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const Sweep
     return runSweep(std::move(one), options);
 }
 
+MergedTasks mergeSources(std::vector<SweepSource>& sources, TaskOrder order,
+                         const std::vector<std::filesystem::path>& runs) {
+    std::vector<TaskRow> tasks;
+    std::vector<std::size_t> source;
+    for (std::size_t s = 0; s < sources.size(); ++s)
+        for (TaskRow& t : sources[s].tasks) {
+            tasks.push_back(std::move(t));
+            source.push_back(s);
+        }
+    for (SweepSource& s : sources)
+        s.tasks.clear();
+    const std::vector<std::size_t> start = taskStartOrder(tasks, order, [&](std::size_t k) {
+        std::error_code ec; // unreadable counts as not started: the task starts afresh
+        return std::filesystem::exists(runs[source[k]] / tasks[k].spec.run_file, ec);
+    });
+    MergedTasks m;
+    for (std::size_t k : start) {
+        m.tasks.push_back(std::move(tasks[k]));
+        m.source.push_back(source[k]);
+        m.labels.push_back(sources[source[k]].label);
+    }
+    return m;
+}
+
 SweepReport runSweep(std::vector<SweepSource> sources, const SweepOptions& options) {
     SweepReport report;
     const int threads = options.threads > 0
@@ -59,34 +83,13 @@ SweepReport runSweep(std::vector<SweepSource> sources, const SweepOptions& optio
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     report.threads = threads;
     // All sources' tasks in one list, in the order they start; source[k] says whose task k is.
-    std::vector<TaskRow> tasks;
-    std::vector<std::size_t> source;
     std::vector<std::filesystem::path> runs;
-    for (std::size_t s = 0; s < sources.size(); ++s) {
-        runs.push_back(sources[s].store->runsDirectory());
-        for (TaskRow& t : sources[s].tasks) {
-            tasks.push_back(std::move(t));
-            source.push_back(s);
-        }
-    }
-    {
-        const std::vector<std::size_t> start =
-            taskStartOrder(tasks, options.order, [&](std::size_t k) {
-                std::error_code ec; // unreadable counts as not started: the task starts afresh
-                return std::filesystem::exists(runs[source[k]] / tasks[k].spec.run_file, ec);
-            });
-        std::vector<TaskRow> sorted_tasks;
-        std::vector<std::size_t> sorted_source;
-        for (std::size_t k : start) {
-            sorted_tasks.push_back(std::move(tasks[k]));
-            sorted_source.push_back(source[k]);
-        }
-        tasks = std::move(sorted_tasks);
-        source = std::move(sorted_source);
-    }
-    std::vector<std::string> labels;
-    for (std::size_t k = 0; k < tasks.size(); ++k)
-        labels.push_back(sources[source[k]].label);
+    for (const SweepSource& s : sources)
+        runs.push_back(s.store->runsDirectory());
+    MergedTasks merged = mergeSources(sources, options.order, runs);
+    std::vector<TaskRow>& tasks = merged.tasks;
+    const std::vector<std::size_t>& source = merged.source;
+    const std::vector<std::string>& labels = merged.labels;
     const auto t0 = std::chrono::steady_clock::now();
 
     // Workers watch this flag: set when the user asks to stop, or when recording fails.

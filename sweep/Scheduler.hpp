@@ -50,6 +50,17 @@ struct SweepReport {
 // The tasks of all sources are ordered together (ties keep the sources' order, then each one's
 // own), and run on options.threads workers in all.
 SweepReport runSweep(std::vector<SweepSource> sources, const SweepOptions& options);
+
+// Every source's tasks in one list, in the order they start (taskStartOrder over all of them; a
+// task counts as started when its run file exists in its source's runs directory), with the
+// source of each and its label. The sources' task lists are moved from.
+struct MergedTasks {
+    std::vector<TaskRow> tasks;
+    std::vector<std::size_t> source;
+    std::vector<std::string> labels;
+};
+MergedTasks mergeSources(std::vector<SweepSource>& sources, TaskOrder order,
+                         const std::vector<std::filesystem::path>& runs);
 SweepReport runSweep(ResultStore& store, std::vector<TaskRow> tasks, const SweepOptions& options);
 
 struct TaskOutcome;
