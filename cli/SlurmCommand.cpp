@@ -6,6 +6,7 @@
 #include <memory>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "engine/Error.hpp"
 #include "sweep/Campaign.hpp"
@@ -15,7 +16,8 @@ namespace jamsweep::cli {
 namespace {
 
 struct SlurmOptions {
-    std::string file, time = "24:00:00", partition, account, output;
+    std::vector<std::string> files;
+    std::string time = "24:00:00", partition, account, output;
     int nodes = 1, threads = 0;
     std::string order; // passed on to run when set
 };
@@ -28,14 +30,28 @@ std::string quoted(const std::string& s) {
     return out + "'";
 }
 
-std::string sbatchScript(const SlurmOptions& o, const Campaign& c,
+// The campaigns' names, "a", "a and b", "a, b and c".
+std::string names(const std::vector<Campaign>& cs) {
+    std::string out;
+    for (std::size_t k = 0; k < cs.size(); ++k)
+        out += (k == 0 ? "" : k + 1 == cs.size() ? " and " : ", ") + cs[k].name;
+    return out;
+}
+
+// The first campaign names the job and its files; the others run in the same job, each with
+// its own database, as `run` does on threads.
+std::string sbatchScript(const SlurmOptions& o, const std::vector<Campaign>& cs,
                          const std::filesystem::path& binary,
-                         const std::filesystem::path& campaign) {
-    const std::filesystem::path dir = campaign.parent_path();
+                         const std::vector<std::filesystem::path>& campaigns) {
+    const Campaign& c = cs.front();
+    const std::filesystem::path dir = campaigns.front().parent_path();
     std::string s = "#!/bin/bash\n";
-    s += "# Written by `jamsweep slurm` for campaign " + c.name + ".\n";
+    s += std::string("# Written by `jamsweep slurm` for campaign") + (cs.size() > 1 ? "s " : " ") +
+         names(cs) + ".\n";
     s += "# Submit with sbatch; after a time-limit kill (or any crash) submit it again: the\n";
-    s += "# campaign resumes from the database and the checkpoints (docs/cluster.md).\n";
+    s += std::string("# campaign") +
+         (cs.size() > 1 ? "s resume from their databases" : " resumes from the database") +
+         " and the checkpoints (docs/cluster.md).\n";
     s += "#SBATCH --job-name=jamsweep-" + c.name + "\n";
     s += "#SBATCH --nodes=" + std::to_string(o.nodes) + "\n";
     s += "#SBATCH --exclusive\n";
@@ -56,7 +72,10 @@ std::string sbatchScript(const SlurmOptions& o, const Campaign& c,
     s += "srun --nodes=\"$SLURM_JOB_NUM_NODES\" --ntasks=\"$((SLURM_JOB_NUM_NODES + 1))\" \\\n";
     s += "     --cpus-per-task=\"$SLURM_CPUS_ON_NODE\" --overcommit --cpu-bind=none "
          "--kill-on-bad-exit=1 \\\n";
-    s += "     " + quoted(binary.string()) + " run " + quoted(campaign.string()) + " --mpi";
+    s += "     " + quoted(binary.string()) + " run";
+    for (const std::filesystem::path& campaign : campaigns)
+        s += " " + quoted(campaign.string());
+    s += " --mpi";
     if (o.threads > 0) s += " --threads " + std::to_string(o.threads);
     if (!o.order.empty()) s += " --order " + o.order;
     s += "\n";
@@ -68,8 +87,10 @@ std::string sbatchScript(const SlurmOptions& o, const Campaign& c,
 void addSlurmCommand(CLI::App& app) {
     auto o = std::make_shared<SlurmOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "slurm", "Write an sbatch script that runs a campaign with --mpi under srun");
-    cmd->add_option("file", o->file, "Campaign file (.toml)")->required();
+        "slurm", "Write an sbatch script that runs campaigns with --mpi under srun");
+    cmd->add_option("files", o->files,
+                    "Campaign files (.toml): one job runs them all, each with its own database")
+        ->required();
     cmd->add_option("--nodes", o->nodes, "Nodes (default 1): one worker each")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--time", o->time, "Time limit, [D-]HH:MM:SS (default 24:00:00)");
@@ -81,22 +102,29 @@ void addSlurmCommand(CLI::App& app) {
                     "Passed to run: longest-first (its default) or shortest-first")
         ->check(CLI::IsMember({"longest-first", "shortest-first"}));
     cmd->add_option("--output", o->output,
-                    "Script to write (default: <campaign name>.sbatch beside the file)");
+                    "Script to write (default: <first campaign's name>.sbatch beside its file)");
     cmd->callback([o]() {
         if (!std::regex_match(o->time, std::regex(R"((\d+-)?\d{1,3}:[0-5]\d:[0-5]\d)")))
             throwInvalid("--time: expected [D-]HH:MM:SS, got '" + o->time + "'");
         const std::regex plain(R"([A-Za-z0-9_.-]*)");
         if (!std::regex_match(o->partition, plain)) throwInvalid("--partition: not a name");
         if (!std::regex_match(o->account, plain)) throwInvalid("--account: not a name");
-        const Campaign c = loadCampaign(o->file); // refuse a bad file now, not in the queue
-        const std::filesystem::path campaign = std::filesystem::absolute(o->file);
+        std::vector<Campaign> cs;
+        std::vector<std::filesystem::path> campaigns;
+        for (const std::string& f : o->files) {
+            cs.push_back(loadCampaign(f)); // refuse a bad file now, not in the queue
+            campaigns.push_back(std::filesystem::absolute(f));
+        }
         const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe");
-        const std::filesystem::path script = o->output.empty()
-                                                 ? campaign.parent_path() / (c.name + ".sbatch")
-                                                 : std::filesystem::absolute(o->output);
+        const std::filesystem::path script =
+            o->output.empty() ? campaigns.front().parent_path() / (cs.front().name + ".sbatch")
+                              : std::filesystem::absolute(o->output);
+        std::string targets;
+        for (const std::filesystem::path& campaign : campaigns)
+            targets += (targets.empty() ? "" : " ") + campaign.string();
         {
             std::ofstream out(script);
-            out << sbatchScript(*o, c, binary, campaign);
+            out << sbatchScript(*o, cs, binary, campaigns);
             if (!out.flush())
                 throw Error(ErrorCode::Storage, script.string() + ": cannot write the script");
         }
@@ -106,8 +134,9 @@ void addSlurmCommand(CLI::App& app) {
                     "submit it:      sbatch %s\n"
                     "watch it:       jamsweep status %s   (see docs/cluster.md while it runs)\n"
                     "after a time-limit kill or a crash, submit the same script again: the "
-                    "campaign resumes\n",
-                    script.c_str(), o->nodes, o->time.c_str(), script.c_str(), campaign.c_str());
+                    "campaign%s\n",
+                    script.c_str(), o->nodes, o->time.c_str(), script.c_str(), targets.c_str(),
+                    cs.size() > 1 ? "s resume" : " resumes");
     });
 }
 

@@ -97,3 +97,32 @@ TEST(SlurmCommand, RefusesABadTimeOrCampaignAndWritesNothing) {
     EXPECT_FALSE(fs::exists(d / "slurmy.sbatch"));
     EXPECT_FALSE(fs::exists(d / "broken.sbatch"));
 }
+
+// Several campaign files: one job runs them all (each with its own database, as under `run`),
+// named after the first; a bad one among them refuses the lot and writes nothing.
+TEST(SlurmCommand, SeveralCampaignsRunInOneJobNamedAfterTheFirst) {
+    const fs::path d = freshDir("several");
+    std::string other = kCampaign;
+    other.replace(other.find("slurmy"), 6, "second");
+    std::ofstream(d / "second.toml") << other;
+    const auto o =
+        runJamsweep("slurm " + (d / "c.toml").string() + " " + (d / "second.toml").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    const fs::path script = d / "slurmy.sbatch";
+    ASSERT_TRUE(fs::exists(script)) << o.out;
+    EXPECT_NE(o.out.find("campaigns resume"), std::string::npos) << o.out;
+    const std::string s = slurp(script);
+    EXPECT_NE(s.find("#SBATCH --job-name=jamsweep-slurmy\n"), std::string::npos) << s;
+    EXPECT_NE(s.find("for campaigns slurmy and second."), std::string::npos) << s;
+    EXPECT_NE(s.find(" run '" + fs::absolute(d / "c.toml").string() + "' '" +
+                     fs::absolute(d / "second.toml").string() + "' --mpi"),
+              std::string::npos)
+        << s;
+    EXPECT_EQ(std::system(("bash -n '" + script.string() + "'").c_str()), 0) << s;
+    fs::remove(script);
+    std::ofstream(d / "broken.toml") << "[campaign]\nname = \"broken\"\n";
+    const auto bad =
+        runJamsweep("slurm " + (d / "c.toml").string() + " " + (d / "broken.toml").string());
+    EXPECT_EQ(bad.exit_code, 2) << bad.out;
+    EXPECT_FALSE(fs::exists(script));
+}
