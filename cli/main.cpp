@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "cli/FillCorrelationsCommand.hpp"
 #include "cli/FitCommand.hpp"
 #include "cli/InvertCommand.hpp"
 #include "cli/QueryCommand.hpp"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
     jamsweep::cli::addReportCommand(app);
     jamsweep::cli::addSlurmCommand(app);
     jamsweep::cli::addTopUpCommand(app);
+    jamsweep::cli::addFillCorrelationsCommand(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

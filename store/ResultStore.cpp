@@ -168,6 +168,15 @@ UPDATE meta SET value = '5' WHERE key = 'schema_version';
 PRAGMA user_version = 5;
 )sql";
 
+// The error of mu = Sigma / Pi to first order, with the correlation rho of the errors of Sigma
+// and Pi (independent when it is unknown, NaN, which makes the error a bound: rho > 0 in every
+// run we measured):  (d mu / mu)^2 = e_s^2 + e_p^2 - 2 rho e_s e_p,  e = relative errors.
+double frictionError(double sigma, double sigma_err, double pi, double pi_err, double rho) {
+    const double r = std::isfinite(rho) ? rho : 0.0;
+    const double es = sigma_err / sigma, ep = pi_err / pi;
+    return std::abs(sigma / pi) * std::sqrt(std::max(0.0, es * es + ep * ep - 2.0 * r * es * ep));
+}
+
 // Version 5 -> 6: the correlation coefficient of the errors of Sigma and Pi of each run
 // (engine/BlockingCovariance.hpp), appended to task_results and to the results view; NULL for the
 // results of earlier versions and of runs continued from a checkpoint that lacked it.
@@ -388,6 +397,38 @@ std::int64_t ResultStore::addTask(std::int64_t campaign_id, const TaskSpec& spec
     return id;
 }
 
+std::vector<std::int64_t> ResultStore::resultsWithoutCorrelation() {
+    auto st =
+        m_db->prepare("SELECT r.task_id FROM task_results r JOIN tasks t ON t.id = r.task_id "
+                      "WHERE t.status = 'done' AND r.sigma_pi_corr IS NULL ORDER BY r.task_id");
+    std::vector<std::int64_t> ids;
+    while (st.step())
+        ids.push_back(st.getInt(0));
+    return ids;
+}
+
+void ResultStore::setSigmaPiCorrelation(std::int64_t task, double rho) {
+    if (!std::isfinite(rho) || rho < -1.0 || rho > 1.0)
+        throw Error(ErrorCode::Internal, "setSigmaPiCorrelation: not a correlation");
+    sql::Transaction tx(*m_db);
+    auto get = m_db->prepare("SELECT sigma, sigma_err, pi, pi_err FROM task_results WHERE "
+                             "task_id = ?");
+    get.bind(1, task);
+    if (!get.step())
+        throw Error(ErrorCode::Internal,
+                    "setSigmaPiCorrelation: no result " + std::to_string(task));
+    std::optional<double> friction_err;
+    if (!get.isNull(1) && !get.isNull(3) && get.getDouble(2) > 0.0) {
+        const double e = frictionError(get.getDouble(0), get.getDouble(1), get.getDouble(2),
+                                       get.getDouble(3), rho);
+        if (std::isfinite(e)) friction_err = e;
+    }
+    auto up = m_db->prepare(
+        "UPDATE task_results SET sigma_pi_corr = ?, friction_err = ? WHERE task_id = ?");
+    up.bind(1, rho).bind(2, friction_err).bind(3, task).run();
+    tx.commit();
+}
+
 std::vector<TaskRow> ResultStore::campaignTasks(std::int64_t campaign_id) {
     auto st = m_db->prepare(
         "SELECT t.id, t.key, t.hash, t.law, t.n, t.eta, t.dt, t.skin, t.equilibrate_strain, "
@@ -547,19 +588,14 @@ void ResultStore::markDone(std::int64_t task, const SimulationResult& r, double 
     if (r.nu) converged = converged && r.nu->converged;
     const Estimate& sig = r[kSigma];
     const Estimate& pi = r[kPi];
-    // I = Gamma / sqrt(Pi) and mu = Sigma / Pi; errors propagated to first order, with the
-    // correlation rho of the errors of Sigma and Pi (independent when it is unknown, which makes
-    // mu's error a bound: rho > 0 in every run we measured).
-    //   (d mu / mu)^2 = e_s^2 + e_p^2 - 2 rho e_s e_p,  e = relative errors
-    const double rho = std::isfinite(r.sigma_pi_correlation) ? r.sigma_pi_correlation : 0.0;
+    // I = Gamma / sqrt(Pi) and mu = Sigma / Pi; errors propagated to first order.
     std::optional<double> inertial, inertial_err, friction, friction_err;
     if (pi.mean > 0.0) {
         inertial = gamma / std::sqrt(pi.mean);
         inertial_err = finite(*inertial * 0.5 * pi.error / pi.mean);
         friction = sig.mean / pi.mean;
-        const double es = sig.error / sig.mean, ep = pi.error / pi.mean;
-        friction_err = finite(std::abs(*friction) *
-                              std::sqrt(std::max(0.0, es * es + ep * ep - 2.0 * rho * es * ep)));
+        friction_err =
+            finite(frictionError(sig.mean, sig.error, pi.mean, pi.error, r.sigma_pi_correlation));
     }
     st.bind(k++, r.strain);
     st.bind(k++, static_cast<std::int64_t>(r.steps));

@@ -87,6 +87,11 @@ public:
     // Drops the campaign's links to tasks whose keys are not listed (an edited campaign file);
     // the tasks and their results stay in the database. Returns how many were dropped.
     int unlinkTasksNotIn(std::int64_t campaign_id, const std::vector<std::string>& keys);
+    // Finished tasks whose result has no Sigma-Pi correlation (recorded before schema 6, or run
+    // from a checkpoint without it), by id.
+    std::vector<std::int64_t> resultsWithoutCorrelation();
+    // Records a finished task's Sigma-Pi correlation, and its friction error narrowed with it.
+    void setSigmaPiCorrelation(std::int64_t task, double rho);
     std::vector<StoredCampaign> campaigns();
     std::vector<CampaignStatus> status();
 

@@ -1,6 +1,7 @@
 add_library(jamsweep_sweep
     Campaign.cpp
     CampaignRun.cpp
+    CorrelationFill.cpp
     FarmMessage.cpp
     Progress.cpp
     Scheduler.cpp

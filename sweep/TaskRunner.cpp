@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "engine/Error.hpp"
+#include "sweep/CorrelationFill.hpp"
 
 namespace jamsweep {
 
@@ -148,16 +149,9 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         out.result = sim->result();
         // Continued from an older build's checkpoint, which lacked the Sigma-Pi co-moments: the
         // file's series holds every sample of the run, so they can be recomputed exactly.
-        if (!std::isfinite(out.result.sigma_pi_correlation)) {
-            std::vector<double> sigma, pi;
-            for (std::size_t i = 0; i < series.size(); ++i)
-                if (series.step[i] > sim->equilibrationStepCount()) {
-                    sigma.push_back(series.values[kSigma][i]);
-                    pi.push_back(series.values[kPi][i]);
-                }
+        if (!std::isfinite(out.result.sigma_pi_correlation))
             out.result.sigma_pi_correlation =
-                replayedCorrelation(sigma, pi, end.stats[kSigma], end.stats[kPi]);
-        }
+                correlationFromSeries(series, sim->equilibrationStepCount(), end);
         out.kind = TaskOutcome::Kind::Done;
     } catch (const Error& e) {
         out.kind = TaskOutcome::Kind::Failed;

@@ -459,6 +459,75 @@ TEST(StatusCommand, TheWorkLeftIsLessWhatTheCheckpointsOfUnfinishedTasksHold) {
         << whole.out;
 }
 
+// A database recorded without the Sigma-Pi correlation gets it back from the run files, bit for
+// bit what the runs recorded (and their friction errors with it); a missing file, or one whose
+// samples do not reproduce the run, leaves the result as it was; a running campaign's database
+// is refused.
+TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) {
+    const fs::path d = freshDir("fill");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    fs::copy(smallCampaign() / "small.runs", d / "c.runs", fs::copy_options::recursive);
+    struct Kept {
+        double rho, friction_err;
+        std::string file;
+    };
+    std::vector<Kept> kept;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        auto st = store.database().prepare(
+            "SELECT r.sigma_pi_corr, r.friction_err, t.run_file FROM task_results r JOIN tasks t "
+            "ON t.id = r.task_id ORDER BY t.id");
+        while (st.step()) {
+            EXPECT_FALSE(st.isNull(0)) << "the runs recorded their correlation";
+            kept.push_back({st.getDouble(0), st.getDouble(1), st.getText(2)});
+        }
+        store.database().exec(
+            "UPDATE task_results SET sigma_pi_corr = NULL, friction_err = 0.5 * friction_err");
+    }
+    ASSERT_EQ(kept.size(), 4u);
+    // task 2: no run file; task 3: one production sample of Sigma altered
+    fs::remove(d / "c.runs" / kept[1].file);
+    jamsweep::RunFileContents three = jamsweep::RunFile::read(d / "c.runs" / kept[2].file);
+    three.series.values[jamsweep::kSigma].back() *= 1.0 + 1e-12;
+    jamsweep::RunFile::write(d / "c.runs" / kept[2].file, three.parameters, three.series,
+                             &*three.checkpoint);
+    {
+        // A campaign running on it: refused, nothing changed.
+        auto lock = jamsweep::ResultStore::lockForWriting(d / "c.sqlite");
+        const Outcome busy = sh("fill-correlations " + (d / "c.sqlite").string());
+        EXPECT_NE(busy.exit_code, 0) << busy.out;
+        EXPECT_EQ(lines(busy.out), 1) << busy.out;
+    }
+    const Outcome o = sh("fill-correlations " + (d / "c.sqlite").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_NE(o.out.find("2 of 4 results without a Sigma-Pi correlation filled from their run "
+                         "files (1 without a run file, 0 unusable, 1 whose samples did not "
+                         "reproduce the run)"),
+              std::string::npos)
+        << o.out;
+    jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+    auto st = ro.database().prepare(
+        "SELECT r.sigma_pi_corr, r.friction_err FROM task_results r ORDER BY r.task_id");
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+        ASSERT_TRUE(st.step());
+        if (k == 1 || k == 2) {
+            EXPECT_TRUE(st.isNull(0)) << "task " << k + 1;
+            EXPECT_EQ(st.getDouble(1), 0.5 * kept[k].friction_err) << "untouched";
+        } else {
+            EXPECT_EQ(st.getDouble(0), kept[k].rho) << "task " << k + 1;
+            EXPECT_EQ(st.getDouble(1), kept[k].friction_err) << "task " << k + 1;
+        }
+    }
+    // A database that does not exist is an error, and is not created.
+    const Outcome missing = sh("fill-correlations " + (d / "none.sqlite").string());
+    EXPECT_EQ(missing.exit_code, 4) << missing.out;
+    EXPECT_NE(missing.out.find("none.sqlite: no such database"), std::string::npos) << missing.out;
+    EXPECT_FALSE(fs::exists(d / "none.sqlite"));
+    // Again: only the two it could not fill are left, and nothing more is filled.
+    const Outcome again = sh("fill-correlations " + (d / "c.sqlite").string());
+    EXPECT_NE(again.out.find("0 of 2 results"), std::string::npos) << again.out;
+}
+
 TEST(StatusCommand, TheRateIsPooledOverTheDatabasesAndTheTotalCarriesTheMarks) {
     const fs::path d = freshDir("status-pooled");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");
