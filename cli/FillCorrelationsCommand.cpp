@@ -25,24 +25,41 @@ void addFillCorrelationsCommand(CLI::App& app) {
         for (const std::string& t : *targets)
             paths.push_back(resolveDatabase(t, ""));
         paths = distinctDatabases(paths);
-        for (const std::filesystem::path& p : paths) {
-            std::error_code ec;
-            if (!std::filesystem::is_regular_file(p, ec)) // never create one
-                throw Error(ErrorCode::Storage, p.string() + ": no such database");
-        }
+        // Each must be a jamsweep database already: refused before anything is created beside it.
+        for (const std::filesystem::path& p : paths)
+            ResultStore::openForReading(p);
         // Every lock first: a database that a campaign is running refuses the lot, unchanged.
         std::vector<std::unique_ptr<ProcessLock>> locks;
         for (const std::filesystem::path& p : paths)
             locks.push_back(ResultStore::lockForWriting(p));
         for (std::size_t k = 0; k < paths.size(); ++k) {
-            ResultStore store = ResultStore::openForWriting(paths[k], std::move(locks[k]));
-            const CorrelationFillReport r = fillCorrelations(store);
-            std::printf("%s: %lld of %lld results without a Sigma-Pi correlation filled from "
-                        "their run files (%lld without a run file, %lld unusable, %lld whose "
-                        "samples did not reproduce the run)\n",
-                        paths[k].c_str(), static_cast<long long>(r.filled),
-                        static_cast<long long>(r.without), static_cast<long long>(r.no_file),
-                        static_cast<long long>(r.unusable), static_cast<long long>(r.not_matching));
+            CorrelationFillPlan plan;
+            std::int64_t version = 0;
+            {
+                ResultStore ro = ResultStore::openForReading(paths[k]);
+                version = ro.schemaVersion();
+                plan = planCorrelationFill(ro);
+            }
+            // Written only when there is something to write: a database older than schema 6 is
+            // migrated then (an older jamsweep refuses it afterwards), and left as it is otherwise.
+            if (!plan.fills.empty()) {
+                ResultStore store = ResultStore::openForWriting(paths[k], std::move(locks[k]));
+                applyCorrelationFill(store, plan);
+            }
+            std::printf(
+                "%s: %zu of %lld results without a Sigma-Pi correlation filled from their run "
+                "files (%lld without a run file, %lld unusable, %lld not holding the recorded "
+                "result, %lld whose samples did not reproduce the run, %lld with too few blocks "
+                "for one)%s\n",
+                paths[k].c_str(), plan.fills.size(), static_cast<long long>(plan.without),
+                static_cast<long long>(plan.no_file), static_cast<long long>(plan.unusable),
+                static_cast<long long>(plan.not_final), static_cast<long long>(plan.not_matching),
+                static_cast<long long>(plan.no_correlation),
+                !plan.fills.empty() && version < kSchemaVersion
+                    ? ("; migrated from schema " + std::to_string(version) + " to " +
+                       std::to_string(kSchemaVersion))
+                          .c_str()
+                    : "");
         }
     });
 }

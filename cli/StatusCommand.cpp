@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -113,10 +114,11 @@ std::pair<std::int64_t, double> retriable(ResultStore& store, const StoredCampai
 }
 
 // The particle-steps that the checkpoints of a campaign's unfinished tasks already hold, which a
-// resumed run does not redo, and how many tasks have one. A run file that cannot be read, or that
+// resumed run does not redo, and the tasks that have one. A run file that cannot be read, or that
 // belongs to another task, counts as no progress.
-std::pair<std::int64_t, double> checkpointed(ResultStore& store, const StoredCampaign& c) {
-    std::int64_t tasks = 0;
+std::pair<std::vector<std::int64_t>, double> checkpointed(ResultStore& store,
+                                                          const StoredCampaign& c) {
+    std::vector<std::int64_t> tasks;
     double steps = 0.0;
     for (const TaskRow& t : store.campaignTasks(c.id)) {
         if (t.status != TaskStatus::Pending && t.status != TaskStatus::Running) continue;
@@ -126,7 +128,7 @@ std::pair<std::int64_t, double> checkpointed(ResultStore& store, const StoredCam
         try {
             const RunFileProgress p = RunFile::readProgress(path);
             if (p.task_key != t.spec.key || !p.checkpoint_step || *p.checkpoint_step == 0) continue;
-            ++tasks;
+            tasks.push_back(t.id);
             steps += std::min(t.spec.cost, static_cast<double>(t.spec.config.n) *
                                                static_cast<double>(*p.checkpoint_step));
         } catch (const Error&) {
@@ -230,7 +232,8 @@ void addStatusCommand(CLI::App& app) {
         };
         std::vector<Row> all_rows;
         std::map<std::string, LawRate> wall_rates;
-        std::int64_t partial = 0; // unfinished tasks whose checkpoints hold some of their work
+        // unfinished tasks whose checkpoints hold some of their work (one in two campaigns once)
+        std::set<std::pair<std::string, std::int64_t>> partial;
         for (ResultStore& store : stores) {
             const std::vector<StoredCampaign> stored = store.campaigns();
             for (CampaignStatus s : store.status()) {
@@ -242,7 +245,8 @@ void addStatusCommand(CLI::App& app) {
                         retry = count;
                         const auto [with_checkpoint, done_steps] = checkpointed(store, c);
                         s.remaining_cost = std::max(0.0, s.remaining_cost - done_steps);
-                        partial += with_checkpoint;
+                        for (std::int64_t id : with_checkpoint)
+                            partial.insert({store.path().string(), id});
                     }
                 LawRate& w = wall_rates[s.law];
                 w.cost += s.done_cost, w.seconds += s.done_wall_s, w.tasks += s.done;
@@ -278,9 +282,9 @@ void addStatusCommand(CLI::App& app) {
             measured += buf;
         }
         const std::string from_checkpoints =
-            partial > 0
-                ? ", less what the checkpoints of " + std::to_string(partial) + " of them hold"
-                : ", counted whole (none has a checkpoint)";
+            !partial.empty() ? ", less what the checkpoints of " + std::to_string(partial.size()) +
+                                   " of them hold"
+                             : ", counted whole (none has a checkpoint)";
         std::printf(
             "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
             "core%s at the particle-steps per CPU-second of the last %d finished tasks of each "

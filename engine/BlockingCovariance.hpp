@@ -66,12 +66,17 @@ private:
 // The correlation of a finished run recomputed from its production samples of Sigma and Pi (for a
 // run continued from a checkpoint that lacked the co-moments): the samples go through fresh
 // accumulators, and the result counts only if those end bitwise equal to the run's own (then it
-// is exactly what the run would have computed); otherwise NaN.
-inline double replayedCorrelation(const std::vector<double>& sigma, const std::vector<double>& pi,
-                                  const std::vector<BlockingAccumulator::Level>& sigma_levels,
-                                  const std::vector<BlockingAccumulator::Level>& pi_levels) {
-    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    if (sigma.size() != pi.size()) return nan;
+// is exactly what the run would have computed).
+struct ReplayedCorrelation {
+    bool matches = false; // the replay reproduced the run's accumulators
+    double rho = std::numeric_limits<double>::quiet_NaN(); // NaN also when the run has none
+};
+
+inline ReplayedCorrelation
+replayedCorrelation(const std::vector<double>& sigma, const std::vector<double>& pi,
+                    const std::vector<BlockingAccumulator::Level>& sigma_levels,
+                    const std::vector<BlockingAccumulator::Level>& pi_levels) {
+    if (sigma.size() != pi.size()) return {};
     BlockingAccumulator a, b;
     BlockingCovariance cov;
     for (std::size_t i = 0; i < sigma.size(); ++i)
@@ -85,8 +90,8 @@ inline double replayedCorrelation(const std::vector<double>& sigma, const std::v
                 return false;
         return true;
     };
-    if (!same(a.levels(), sigma_levels) || !same(b.levels(), pi_levels)) return nan;
-    return cov.correlation(a, b);
+    if (!same(a.levels(), sigma_levels) || !same(b.levels(), pi_levels)) return {};
+    return {true, cov.correlation(a, b)};
 }
 
 } // namespace jamsweep

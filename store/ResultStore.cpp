@@ -397,14 +397,16 @@ std::int64_t ResultStore::addTask(std::int64_t campaign_id, const TaskSpec& spec
     return id;
 }
 
-std::vector<std::int64_t> ResultStore::resultsWithoutCorrelation() {
-    auto st =
-        m_db->prepare("SELECT r.task_id FROM task_results r JOIN tasks t ON t.id = r.task_id "
-                      "WHERE t.status = 'done' AND r.sigma_pi_corr IS NULL ORDER BY r.task_id");
-    std::vector<std::int64_t> ids;
+std::vector<RecordedMeans> ResultStore::resultsWithoutCorrelation() {
+    // Before schema 6 no result has one.
+    auto st = m_db->prepare(
+        std::string("SELECT r.task_id, r.sigma, r.pi FROM task_results r JOIN tasks t ON t.id = "
+                    "r.task_id WHERE t.status = 'done'") +
+        (m_schema_version >= 6 ? " AND r.sigma_pi_corr IS NULL" : "") + " ORDER BY r.task_id");
+    std::vector<RecordedMeans> out;
     while (st.step())
-        ids.push_back(st.getInt(0));
-    return ids;
+        out.push_back({st.getInt(0), st.getDouble(1), st.getDouble(2)});
+    return out;
 }
 
 void ResultStore::setSigmaPiCorrelation(std::int64_t task, double rho) {

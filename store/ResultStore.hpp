@@ -42,6 +42,11 @@ struct TaskRow {
     std::optional<double> wall_s;
 };
 
+struct RecordedMeans {
+    std::int64_t task = 0;
+    double sigma = 0.0, pi = 0.0;
+};
+
 struct StoredCampaign {
     std::int64_t id = 0;
     std::string name, file_path, text, hash;
@@ -88,8 +93,8 @@ public:
     // the tasks and their results stay in the database. Returns how many were dropped.
     int unlinkTasksNotIn(std::int64_t campaign_id, const std::vector<std::string>& keys);
     // Finished tasks whose result has no Sigma-Pi correlation (recorded before schema 6, or run
-    // from a checkpoint without it), by id.
-    std::vector<std::int64_t> resultsWithoutCorrelation();
+    // from a checkpoint without it), with their recorded means of Sigma and Pi.
+    std::vector<RecordedMeans> resultsWithoutCorrelation();
     // Records a finished task's Sigma-Pi correlation, and its friction error narrowed with it.
     void setSigmaPiCorrelation(std::int64_t task, double rho);
     std::vector<StoredCampaign> campaigns();

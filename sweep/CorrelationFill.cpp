@@ -3,15 +3,14 @@
 #include <cmath>
 #include <map>
 #include <system_error>
-#include <vector>
 
-#include "engine/BlockingCovariance.hpp"
 #include "engine/Error.hpp"
 
 namespace jamsweep {
 
-double correlationFromSeries(const TimeSeries& series, std::uint64_t equilibration_steps,
-                             const SimulationSnapshot& end) {
+ReplayedCorrelation correlationFromSeries(const TimeSeries& series,
+                                          std::uint64_t equilibration_steps,
+                                          const SimulationSnapshot& end) {
     std::vector<double> sigma, pi;
     for (std::size_t i = 0; i < series.size(); ++i)
         if (series.step[i] > equilibration_steps) {
@@ -21,52 +20,67 @@ double correlationFromSeries(const TimeSeries& series, std::uint64_t equilibrati
     return replayedCorrelation(sigma, pi, end.stats[kSigma], end.stats[kPi]);
 }
 
-CorrelationFillReport fillCorrelations(ResultStore& store) {
-    CorrelationFillReport report;
-    const std::vector<std::int64_t> ids = store.resultsWithoutCorrelation();
-    report.without = static_cast<std::int64_t>(ids.size());
-    if (ids.empty()) return report;
+CorrelationFillPlan planCorrelationFill(ResultStore& store) {
+    CorrelationFillPlan plan;
+    const std::vector<RecordedMeans> results = store.resultsWithoutCorrelation();
+    plan.without = static_cast<std::int64_t>(results.size());
+    if (results.empty()) return plan;
     // The tasks' specs, through their campaigns (a task in two campaigns is one task).
     std::map<std::int64_t, TaskSpec> specs;
     for (const StoredCampaign& c : store.campaigns())
         for (const TaskRow& t : store.campaignTasks(c.id))
             specs.emplace(t.id, t.spec);
-    for (std::int64_t id : ids) {
-        const auto it = specs.find(id);
+    for (const RecordedMeans& result : results) {
+        const auto it = specs.find(result.task);
         if (it == specs.end()) {
-            ++report.unusable; // in no campaign: nothing says where its file is
+            ++plan.unusable; // in no campaign: its protocol is not at hand
             continue;
         }
         const TaskSpec& spec = it->second;
         const std::filesystem::path path = store.runsDirectory() / spec.run_file;
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec)) {
-            ++report.no_file;
+            ++plan.no_file;
             continue;
         }
         RunFileContents file;
         try {
             file = RunFile::read(path);
         } catch (const Error&) {
-            ++report.unusable;
+            ++plan.unusable;
             continue;
         }
         const AttributeValue* key = file.parameters.find("task_key");
-        if (!key || !std::get_if<std::string>(key) || *std::get_if<std::string>(key) != spec.key ||
-            !file.checkpoint) {
-            ++report.unusable;
+        if (!key || !std::get_if<std::string>(key) || *std::get_if<std::string>(key) != spec.key) {
+            ++plan.unusable;
             continue;
         }
-        const double rho =
-            correlationFromSeries(file.series, equilibrationSteps(spec.config), *file.checkpoint);
-        if (!std::isfinite(rho)) {
-            ++report.not_matching;
+        // The file must hold the result the database recorded: the run's last step, and the
+        // same means of Sigma and Pi (a stale file of an earlier, partial attempt would not).
+        const std::uint64_t equil = equilibrationSteps(spec.config);
+        const auto& ls = file.checkpoint ? file.checkpoint->stats[kSigma]
+                                         : std::vector<BlockingAccumulator::Level>{};
+        const auto& lp = file.checkpoint ? file.checkpoint->stats[kPi]
+                                         : std::vector<BlockingAccumulator::Level>{};
+        if (!file.checkpoint || file.checkpoint->step != equil + productionSteps(spec.config) ||
+            ls.empty() || lp.empty() || ls[0].mean != result.sigma || lp[0].mean != result.pi) {
+            ++plan.not_final;
             continue;
         }
-        store.setSigmaPiCorrelation(id, rho);
-        ++report.filled;
+        const ReplayedCorrelation r = correlationFromSeries(file.series, equil, *file.checkpoint);
+        if (!r.matches)
+            ++plan.not_matching;
+        else if (!std::isfinite(r.rho))
+            ++plan.no_correlation;
+        else
+            plan.fills.emplace_back(result.task, r.rho);
     }
-    return report;
+    return plan;
+}
+
+void applyCorrelationFill(ResultStore& store, const CorrelationFillPlan& plan) {
+    for (const auto& [task, rho] : plan.fills)
+        store.setSigmaPiCorrelation(task, rho);
 }
 
 } // namespace jamsweep

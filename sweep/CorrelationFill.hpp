@@ -2,31 +2,42 @@
 // Fills in the Sigma-Pi correlation of finished results recorded without it (before schema 6, or
 // continued from a checkpoint written before the co-moments were kept) from their run files:
 // each file's production samples are replayed through the engine's blocking, and the value is
-// taken only if the replay reproduces the run's own accumulators (those of its final checkpoint)
-// bit for bit, so it is exactly what the run would have recorded.
+// taken only if the file ends at the task's last step, its accumulators hold the recorded means
+// of Sigma and Pi, and the replay reproduces them bit for bit, so it is exactly what the run would
+// have recorded.
 #include <cstdint>
+#include <utility>
+#include <vector>
 
+#include "engine/BlockingCovariance.hpp"
 #include "engine/SimulationSnapshot.hpp"
 #include "store/ResultStore.hpp"
 #include "store/RunFile.hpp"
 
 namespace jamsweep {
 
-struct CorrelationFillReport {
-    std::int64_t without = 0;      // finished results that lacked it
-    std::int64_t filled = 0;       // now have it
-    std::int64_t no_file = 0;      // no run file (another machine's, or deleted)
-    std::int64_t unusable = 0;     // unreadable, another task's, or without a final checkpoint
-    std::int64_t not_matching = 0; // the replay did not reproduce the run's accumulators
+// What a fill would do, found without writing anything.
+struct CorrelationFillPlan {
+    std::vector<std::pair<std::int64_t, double>> fills; // task id, correlation
+    std::int64_t without = 0;                           // finished results that lack it
+    std::int64_t no_file = 0;        // no run file (another machine's, or deleted)
+    std::int64_t unusable = 0;       // unreadable, another task's, or in no campaign
+    std::int64_t not_final = 0;      // the file does not hold the recorded result (a partial run)
+    std::int64_t not_matching = 0;   // the replay did not reproduce the run's accumulators
+    std::int64_t no_correlation = 0; // reproduced, but too few blocks for a correlation
 };
 
 // The correlation a run would have recorded, from its samples (those after the equilibration
-// steps) and its end state; NaN when the samples do not reproduce the state's accumulators.
-double correlationFromSeries(const TimeSeries& series, std::uint64_t equilibration_steps,
-                             const SimulationSnapshot& end);
+// steps) and its end state; `matches` false when the samples do not reproduce the state's
+// accumulators.
+ReplayedCorrelation correlationFromSeries(const TimeSeries& series,
+                                          std::uint64_t equilibration_steps,
+                                          const SimulationSnapshot& end);
 
-// The store must be open for writing (its lock held). Each result is updated in its own
-// transaction.
-CorrelationFillReport fillCorrelations(ResultStore& store);
+// Reads the store (open for reading or writing, schema 1 and on) and the run files beside it.
+CorrelationFillPlan planCorrelationFill(ResultStore& store);
+// Writes the plan's values (and the friction errors they narrow), one transaction per result. The
+// store must be open for writing, its lock held since the plan was made.
+void applyCorrelationFill(ResultStore& store, const CorrelationFillPlan& plan);
 
 } // namespace jamsweep

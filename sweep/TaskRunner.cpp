@@ -151,7 +151,7 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         // file's series holds every sample of the run, so they can be recomputed exactly.
         if (!std::isfinite(out.result.sigma_pi_correlation))
             out.result.sigma_pi_correlation =
-                correlationFromSeries(series, sim->equilibrationStepCount(), end);
+                correlationFromSeries(series, sim->equilibrationStepCount(), end).rho;
         out.kind = TaskOutcome::Kind::Done;
     } catch (const Error& e) {
         out.kind = TaskOutcome::Kind::Failed;

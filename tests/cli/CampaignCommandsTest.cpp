@@ -411,10 +411,6 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     EXPECT_NE(bad.out.find("missing.sqlite"), std::string::npos) << bad.out;
 }
 
-// The CPU-time rate pools the databases given: the 20 latest finished tasks of the law in any of
-// them, so a campaign whose own finished tasks are old and slow gets the newer rate another
-// database measured. The total row is the sum of the rows: marked * when an open row's ETA is at
-// the wall-time rate, and "?" when an open row has no rate at all.
 // A resumed task continues from its checkpoint, so the work left is its cost less what the
 // checkpoint holds; a run file of another task, or none, leaves the cost whole.
 TEST(StatusCommand, TheWorkLeftIsLessWhatTheCheckpointsOfUnfinishedTasksHold) {
@@ -460,9 +456,10 @@ TEST(StatusCommand, TheWorkLeftIsLessWhatTheCheckpointsOfUnfinishedTasksHold) {
 }
 
 // A database recorded without the Sigma-Pi correlation gets it back from the run files, bit for
-// bit what the runs recorded (and their friction errors with it); a missing file, or one whose
-// samples do not reproduce the run, leaves the result as it was; a running campaign's database
-// is refused.
+// bit what the runs recorded (and their friction errors with it); a missing file, a file that
+// does not hold the recorded result (a partial run's), or one whose samples do not reproduce the
+// run leaves the result as it was; a running campaign's database is refused; with nothing to
+// fill, the file is not touched.
 TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) {
     const fs::path d = freshDir("fill");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
@@ -485,12 +482,17 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
             "UPDATE task_results SET sigma_pi_corr = NULL, friction_err = 0.5 * friction_err");
     }
     ASSERT_EQ(kept.size(), 4u);
-    // task 2: no run file; task 3: one production sample of Sigma altered
+    // task 2: no run file; task 3: one production sample of Sigma altered; task 4: its file's
+    // checkpoint as if mid-run
     fs::remove(d / "c.runs" / kept[1].file);
     jamsweep::RunFileContents three = jamsweep::RunFile::read(d / "c.runs" / kept[2].file);
     three.series.values[jamsweep::kSigma].back() *= 1.0 + 1e-12;
     jamsweep::RunFile::write(d / "c.runs" / kept[2].file, three.parameters, three.series,
                              &*three.checkpoint);
+    jamsweep::RunFileContents four = jamsweep::RunFile::read(d / "c.runs" / kept[3].file);
+    four.checkpoint->step /= 2;
+    jamsweep::RunFile::write(d / "c.runs" / kept[3].file, four.parameters, four.series,
+                             &*four.checkpoint);
     {
         // A campaign running on it: refused, nothing changed.
         auto lock = jamsweep::ResultStore::lockForWriting(d / "c.sqlite");
@@ -500,34 +502,86 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
     }
     const Outcome o = sh("fill-correlations " + (d / "c.sqlite").string());
     ASSERT_EQ(o.exit_code, 0) << o.out;
-    EXPECT_NE(o.out.find("2 of 4 results without a Sigma-Pi correlation filled from their run "
-                         "files (1 without a run file, 0 unusable, 1 whose samples did not "
-                         "reproduce the run)"),
+    EXPECT_NE(o.out.find("1 of 4 results without a Sigma-Pi correlation filled from their run "
+                         "files (1 without a run file, 0 unusable, 1 not holding the recorded "
+                         "result, 1 whose samples did not reproduce the run, 0 with too few "
+                         "blocks for one)\n"),
               std::string::npos)
         << o.out;
-    jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
-    auto st = ro.database().prepare(
-        "SELECT r.sigma_pi_corr, r.friction_err FROM task_results r ORDER BY r.task_id");
-    for (std::size_t k = 0; k < kept.size(); ++k) {
-        ASSERT_TRUE(st.step());
-        if (k == 1 || k == 2) {
-            EXPECT_TRUE(st.isNull(0)) << "task " << k + 1;
-            EXPECT_EQ(st.getDouble(1), 0.5 * kept[k].friction_err) << "untouched";
-        } else {
-            EXPECT_EQ(st.getDouble(0), kept[k].rho) << "task " << k + 1;
-            EXPECT_EQ(st.getDouble(1), kept[k].friction_err) << "task " << k + 1;
+    {
+        jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+        auto st = ro.database().prepare(
+            "SELECT r.sigma_pi_corr, r.friction_err FROM task_results r ORDER BY r.task_id");
+        for (std::size_t k = 0; k < kept.size(); ++k) {
+            ASSERT_TRUE(st.step());
+            if (k > 0) {
+                EXPECT_TRUE(st.isNull(0)) << "task " << k + 1;
+                EXPECT_EQ(st.getDouble(1), 0.5 * kept[k].friction_err) << "untouched";
+            } else {
+                EXPECT_EQ(st.getDouble(0), kept[k].rho);
+                EXPECT_EQ(st.getDouble(1), kept[k].friction_err);
+            }
         }
     }
-    // A database that does not exist is an error, and is not created.
+    // Bad input: a file that does not exist, and an empty one; neither is created nor changed.
     const Outcome missing = sh("fill-correlations " + (d / "none.sqlite").string());
     EXPECT_EQ(missing.exit_code, 4) << missing.out;
     EXPECT_NE(missing.out.find("none.sqlite: no such database"), std::string::npos) << missing.out;
     EXPECT_FALSE(fs::exists(d / "none.sqlite"));
-    // Again: only the two it could not fill are left, and nothing more is filled.
+    std::ofstream(d / "empty.sqlite").close();
+    const Outcome empty = sh("fill-correlations " + (d / "empty.sqlite").string());
+    EXPECT_EQ(empty.exit_code, 4) << empty.out;
+    EXPECT_EQ(fs::file_size(d / "empty.sqlite"), 0u) << empty.out;
+    EXPECT_FALSE(fs::exists(d / "empty.sqlite.lock"));
+    // Again: only the three it could not fill are left, nothing more is filled, and the file is
+    // not written.
+    fs::remove(d / "c.sqlite-wal"), fs::remove(d / "c.sqlite-shm");
+    const std::string before = jamsweep::test::slurp(d / "c.sqlite");
     const Outcome again = sh("fill-correlations " + (d / "c.sqlite").string());
-    EXPECT_NE(again.out.find("0 of 2 results"), std::string::npos) << again.out;
+    EXPECT_NE(again.out.find("0 of 3 results"), std::string::npos) << again.out;
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
 }
 
+// The use it is for: a database recorded before schema 6, with its run files. Made here from the
+// small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
+// back every run's own value, and migrates the file to 6.
+TEST(FillCorrelationsCommand, FillsASchema5DatabaseAndMigratesIt) {
+    const fs::path d = freshDir("fill-v5");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    fs::copy(smallCampaign() / "small.runs", d / "c.runs", fs::copy_options::recursive);
+    std::vector<double> rho;
+    {
+        jamsweep::sql::Database db(d / "c.sqlite", jamsweep::sql::Database::Mode::ReadWriteCreate);
+        auto st = db.prepare("SELECT sigma_pi_corr FROM task_results ORDER BY task_id");
+        while (st.step())
+            rho.push_back(st.getDouble(0));
+        auto view = db.prepare("SELECT sql FROM sqlite_master WHERE name = 'results'");
+        ASSERT_TRUE(view.step());
+        const std::string v6 = view.getText(0);
+        const std::string v5 = std::regex_replace(v6, std::regex(",\\s*r\\.sigma_pi_corr"), "");
+        ASSERT_NE(v5, v6);
+        db.exec("DROP VIEW results; ALTER TABLE task_results DROP COLUMN sigma_pi_corr; " + v5 +
+                "; UPDATE meta SET value = '5' WHERE key = 'schema_version'; PRAGMA user_version "
+                "= 5;");
+    }
+    ASSERT_EQ(rho.size(), 4u);
+    const Outcome o = sh("fill-correlations " + (d / "c.sqlite").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_NE(o.out.find("4 of 4 results"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("migrated from schema 5 to 6"), std::string::npos) << o.out;
+    jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+    EXPECT_EQ(ro.schemaVersion(), 6);
+    std::vector<double> back;
+    auto by_id = ro.database().prepare("SELECT sigma_pi_corr FROM task_results ORDER BY task_id");
+    while (by_id.step())
+        back.push_back(by_id.getDouble(0));
+    EXPECT_EQ(back, rho) << "bit for bit each run's own";
+}
+
+// The CPU-time rate pools the databases given: the 20 latest finished tasks of the law in any of
+// them, so a campaign whose own finished tasks are old and slow gets the newer rate another
+// database measured. The total row is the sum of the rows: marked * when an open row's ETA is at
+// the wall-time rate, and "?" when an open row has no rate at all.
 TEST(StatusCommand, TheRateIsPooledOverTheDatabasesAndTheTotalCarriesTheMarks) {
     const fs::path d = freshDir("status-pooled");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");
