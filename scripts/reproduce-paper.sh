@@ -124,7 +124,11 @@ fi
 "$j" report "${dbs[@]}" --out docs/results
 if [[ -e docs/results/finite-size.sqlite ]]; then
   linear=(docs/results/paper-linear*.sqlite)
-  bench/finite_size.py --jamsweep "$j" docs/results/finite-size.sqlite "${linear[@]}" \
-    > docs/results/finite-size.txt ||
+  if bench/finite_size.py --jamsweep "$j" docs/results/finite-size.sqlite "${linear[@]}" \
+    > docs/results/finite-size.txt.tmp; then
+    mv docs/results/finite-size.txt.tmp docs/results/finite-size.txt
+  else
+    rm -f docs/results/finite-size.txt.tmp
     echo "reproduce-paper: no finite-size point is finished at both N yet" >&2
+  fi
 fi

@@ -18,4 +18,4 @@ set yrange [7.14828e-08:0.0121296]
 set key title 'ν'
 nus = "0.62 0.63 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
 plot for [i=1:words(nus)] 'hertz-flow-curves.csv' skip 1 using 2:(abs($1-real(word(nus,i)))<1e-9 ? $3 : NaN):4 with yerrorlines lw 1.5 pt (i%13+1) ps 0.9 lc rgb word(colours,i) title word(nus,i), \
-     0.03591363288*x**(0.7644361656) with lines lw 3 lc rgb 'black' title 'Γ^{0.76} (fitted at ν_c)'
+     0.03585107291*x**(0.764267903) with lines lw 3 lc rgb 'black' title 'Γ^{0.76} (fitted at ν_c)'
