@@ -115,13 +115,23 @@ void addSlurmCommand(CLI::App& app) {
             cs.push_back(loadCampaign(f)); // refuse a bad file now, not in the queue
             campaigns.push_back(std::filesystem::absolute(f));
         }
+        // Two texts of one campaign name beside each other share a database, which run refuses:
+        // say so now, not after the job has waited in the queue.
+        for (std::size_t i = 0; i < cs.size(); ++i)
+            for (std::size_t j = i + 1; j < cs.size(); ++j)
+                if (cs[i].name == cs[j].name &&
+                    campaigns[i].parent_path() == campaigns[j].parent_path() &&
+                    cs[i].text != cs[j].text)
+                    throwInvalid(o->files[i] + " and " + o->files[j] +
+                                 " are two texts of campaign " + cs[i].name +
+                                 ", whose database they would share");
         const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe");
         const std::filesystem::path script =
             o->output.empty() ? campaigns.front().parent_path() / (cs.front().name + ".sbatch")
                               : std::filesystem::absolute(o->output);
         std::string targets;
         for (const std::filesystem::path& campaign : campaigns)
-            targets += (targets.empty() ? "" : " ") + campaign.string();
+            targets += (targets.empty() ? "" : " ") + quoted(campaign.string());
         {
             std::ofstream out(script);
             out << sbatchScript(*o, cs, binary, campaigns);

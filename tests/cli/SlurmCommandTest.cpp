@@ -120,6 +120,15 @@ TEST(SlurmCommand, SeveralCampaignsRunInOneJobNamedAfterTheFirst) {
         << s;
     EXPECT_EQ(std::system(("bash -n '" + script.string() + "'").c_str()), 0) << s;
     fs::remove(script);
+    // Another text of campaign "slurmy" beside it: they would share a database.
+    std::string edited = kCampaign;
+    edited.replace(edited.find("nu = [0.62]"), 11, "nu = [0.63]");
+    std::ofstream(d / "edited.toml") << edited;
+    const auto clash =
+        runJamsweep("slurm " + (d / "c.toml").string() + " " + (d / "edited.toml").string());
+    EXPECT_EQ(clash.exit_code, 2) << clash.out;
+    EXPECT_NE(clash.out.find("two texts of campaign slurmy"), std::string::npos) << clash.out;
+    EXPECT_FALSE(fs::exists(script));
     std::ofstream(d / "broken.toml") << "[campaign]\nname = \"broken\"\n";
     const auto bad =
         runJamsweep("slurm " + (d / "c.toml").string() + " " + (d / "broken.toml").string());
