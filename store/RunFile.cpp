@@ -883,20 +883,12 @@ void RunFile::write(const std::filesystem::path& path, const RunParameters& para
     }
 }
 
-RunFileProgress RunFile::readProgress(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw Error(ErrorCode::Storage, path.string() + ": no such file");
-    try {
-        const std::lock_guard lock(hdf5Mutex());
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-        return readProgressHdf5(path);
-    } catch (const Failure& f) {
-        throw Error(ErrorCode::Storage, path.string() + ": " + f.what());
-    }
-}
+namespace {
 
-RunFileContents RunFile::read(const std::filesystem::path& path) {
+// Checks that path is a regular file, then runs read(path) under the HDF5 lock, reporting
+// failures as Error(Storage, "<path>: <reason>").
+template <class Read>
+auto readLocked(const std::filesystem::path& path, Read read) {
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     if (status.type() == std::filesystem::file_type::not_found)
@@ -907,10 +899,20 @@ RunFileContents RunFile::read(const std::filesystem::path& path) {
     try {
         const std::lock_guard lock(hdf5Mutex());
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-        return readHdf5(path);
+        return read(path);
     } catch (const Failure& f) {
         throw Error(ErrorCode::Storage, path.string() + ": " + f.what());
     }
+}
+
+} // namespace
+
+RunFileProgress RunFile::readProgress(const std::filesystem::path& path) {
+    return readLocked(path, readProgressHdf5);
+}
+
+RunFileContents RunFile::read(const std::filesystem::path& path) {
+    return readLocked(path, readHdf5);
 }
 
 } // namespace jamsweep

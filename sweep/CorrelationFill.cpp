@@ -58,12 +58,12 @@ CorrelationFillPlan planCorrelationFill(ResultStore& store) {
         // The file must hold the result the database recorded: the run's last step, and the
         // same means of Sigma and Pi (a stale file of an earlier, partial attempt would not).
         const std::uint64_t equil = equilibrationSteps(spec.config);
-        const auto& ls = file.checkpoint ? file.checkpoint->stats[kSigma]
-                                         : std::vector<BlockingAccumulator::Level>{};
-        const auto& lp = file.checkpoint ? file.checkpoint->stats[kPi]
-                                         : std::vector<BlockingAccumulator::Level>{};
-        if (!file.checkpoint || file.checkpoint->step != equil + productionSteps(spec.config) ||
-            ls.empty() || lp.empty() || ls[0].mean != result.sigma || lp[0].mean != result.pi) {
+        const auto holdsResult = [&](const SimulationSnapshot& end) {
+            const auto &ls = end.stats[kSigma], &lp = end.stats[kPi];
+            return end.step == equil + productionSteps(spec.config) && !ls.empty() && !lp.empty() &&
+                   ls[0].mean == result.sigma && lp[0].mean == result.pi;
+        };
+        if (!file.checkpoint || !holdsResult(*file.checkpoint)) {
             ++plan.not_final;
             continue;
         }
