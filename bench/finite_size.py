@@ -102,7 +102,44 @@ def main():
         print(f"no (nu, Gamma) is measured at both N = {a.small} and N = {a.large}",
               file=sys.stderr)
         return 1
+    print_local_exponents(local_exponents(groups, a.small, a.large), a.small, a.large)
     return 0
+
+
+def local_exponents(groups, small, large):
+    """d ln X / d ln Gamma between neighbouring rates that both N have, per N: how the size moves
+    the exponents a fit of Sigma ~ Gamma^alpha and Pi ~ Gamma^beta would see."""
+    both = {}
+    for (n, eta, dt, nu, gamma) in groups:
+        if n == small and (large, eta, dt, nu, gamma) in groups:
+            both.setdefault((eta, dt, nu), []).append(gamma)
+    lines = []
+    for (eta, dt, nu), gammas in sorted(both.items()):
+        gammas.sort()
+        for g0, g1 in zip(gammas, gammas[1:]):
+            cells = []
+            for key, _ in OBSERVABLES[:2]:
+                for n in (small, large):
+                    m0, e0 = combine(groups[(n, eta, dt, nu, g0)], key)
+                    m1, e1 = combine(groups[(n, eta, dt, nu, g1)], key)
+                    span = math.log(g1 / g0)
+                    slope = math.log(m1 / m0) / span
+                    cells.append((slope, math.hypot(e0 / m0, e1 / m1) / span))
+            lines.append((nu, g0, g1, cells))
+    return lines
+
+
+def print_local_exponents(lines, small, large):
+    if not lines:
+        return
+    print()
+    print(f"local exponents d ln X / d ln Gamma between neighbouring rates, N = {small} and {large}")
+    print(f"{'nu':>6} {'Gamma from':>10} {'to':>9}  {'Sigma N=' + str(small):>15} "
+          f"{'Sigma N=' + str(large):>15}  {'Pi N=' + str(small):>15} {'Pi N=' + str(large):>15}")
+    for nu, g0, g1, cells in lines:
+        text = "  ".join(" ".join(f"{v:>8.3f} ± {e:<4.3f}" for v, e in cells[i:i + 2])
+                         for i in (0, 2))
+        print(f"{nu:>6.4g} {g0:>10.3g} {g1:>9.3g}  {text}")
 
 
 if __name__ == "__main__":

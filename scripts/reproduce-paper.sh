@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces the paper with jamsweep (issue 6): runs, or resumes, the campaigns listed below
-# (campaigns/paper-linear*.toml, paper-hertz*.toml and constant-pressure.toml, and the N = 500
-# check finite-size.toml), then snapshots their databases into docs/results/ and writes the report
-# there (and the finite-size comparison, docs/results/finite-size.txt).
+# (campaigns/paper-linear*.toml, paper-hertz*.toml and constant-pressure.toml, and the N = 500 and
+# N = 4000 checks finite-size.toml and finite-size-4000.toml), then snapshots their databases into
+# docs/results/ and writes the report there (and the finite-size comparison,
+# docs/results/finite-size.txt).
 #
 # It takes hours on a small machine (the campaign files work out their cost); interrupt it at any
 # time and run it again: finished tasks are kept, running ones continue from their checkpoints.
@@ -40,8 +41,9 @@ campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-linear-topu
   paper-linear-topup3 paper-hertz
   paper-hertz-seed2 paper-hertz-topup1 paper-hertz-topup2 constant-pressure)
 # Checks that run and are snapshotted with them but stay out of the paper's report (another N):
-# bench/finite_size.py sets finite-size (N = 500) against the paper-linear* runs (N = 1728).
-checks=(finite-size)
+# bench/finite_size.py sets finite-size (N = 500) and finite-size-4000 (N = 4000) against the
+# paper-linear* runs (N = 1728).
+checks=(finite-size finite-size-4000)
 all=("${campaigns[@]}" "${checks[@]}")
 for c in "${all[@]}"; do
   db="campaigns/$c.sqlite"
@@ -122,13 +124,23 @@ if ((done_count == 0)); then
   exit 0
 fi
 "$j" report "${dbs[@]}" --out docs/results
-if [[ -e docs/results/finite-size.sqlite ]]; then
-  linear=(docs/results/paper-linear*.sqlite)
-  if bench/finite_size.py --jamsweep "$j" docs/results/finite-size.sqlite "${linear[@]}" \
-    > docs/results/finite-size.txt.tmp; then
-    mv docs/results/finite-size.txt.tmp docs/results/finite-size.txt
+# One section per pair of particle numbers that has a point finished at both.
+linear=(docs/results/paper-linear*.sqlite)
+: > docs/results/finite-size.txt.tmp
+for pair in "500 1728 finite-size" "1728 4000 finite-size-4000"; do
+  read -r small large db <<< "$pair"
+  [[ -e "docs/results/$db.sqlite" ]] || continue
+  if bench/finite_size.py --jamsweep "$j" --small "$small" --large "$large" \
+    "docs/results/$db.sqlite" "${linear[@]}" > docs/results/finite-size.part; then
+    [[ -s docs/results/finite-size.txt.tmp ]] && echo >> docs/results/finite-size.txt.tmp
+    cat docs/results/finite-size.part >> docs/results/finite-size.txt.tmp
   else
-    rm -f docs/results/finite-size.txt.tmp
-    echo "reproduce-paper: no finite-size point is finished at both N yet" >&2
+    echo "reproduce-paper: no point of $db is finished at both N = $small and $large yet" >&2
   fi
+  rm -f docs/results/finite-size.part
+done
+if [[ -s docs/results/finite-size.txt.tmp ]]; then
+  mv docs/results/finite-size.txt.tmp docs/results/finite-size.txt
+else
+  rm -f docs/results/finite-size.txt.tmp
 fi

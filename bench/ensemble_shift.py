@@ -1,0 +1,229 @@
+#!/usr/bin/env python3
+"""Ensemble shift: how far a constant-pressure run's mean nu should lie above the constant-volume nu
+that gives the same mean Pi, predicted from the run's own fluctuations of nu.
+
+At constant volume Pi fluctuates at fixed nu; at constant pressure nu fluctuates at fixed Pi. In a
+finite box the two means are not each other's inverse. Model: the slow structural fluctuation s
+multiplies Pi, Pi = exp(L(nu) + s), with L = ln Pi(nu) of the constant-volume curve up to a constant
+and s independent of nu. Then:
+  - at constant pressure Pi* the run samples nu_t = L^-1(ln Pi* - s_t), so s_t = ln Pi* - L(nu_t);
+  - at constant volume <Pi>(nu) = exp(L(nu)) <exp s>, so the inversion finds
+    L(nu_inv) = -ln < exp(-L(nu_t)) >, the average over the run's own samples;
+  - the shift <nu_t> - nu_inv > 0 wherever L rises. To second order it is
+    (1/2) var(nu) (L' - L''/L'), an O(1/N) difference of ensembles.
+No free parameter: var(nu) and its distribution come from the run file, L' and L'' from the
+constant-volume flow curves at the run's Gamma (the monotone cubic of `jamsweep invert`, mirrored
+here; and, as a range, the secants of the bracketing interval and its neighbours).
+
+The same model predicts the shift from the other side, from constant-volume runs at the same Gamma
+(--cv DB...): K = ln<Pi> - <ln Pi> = ln<exp s> - <s>, so the shift is K / L'. Pi is averaged over
+blocks of the barostat's effective time first, tau_gamma / (L' nu) in strain (the feedback
+d ln L_z/dt = (P - Pi*)/(Pi* tau) acting on a Pi that moves by L' nu per unit ln V): faster
+fluctuations show at constant pressure as Pi, not as nu. A constant-volume run sits at a grid nu,
+not at the constant-pressure run's nu, so this is an estimate at a neighbouring state.
+
+  bench/ensemble_shift.py --flow docs/results/linear-flow-curves.csv \\
+      --direct docs/results/linear-direct.csv campaigns/constant-pressure.sqlite
+
+Needs each run's HDF5 run file beside its database (<db stem>.runs/), and h5dump. Runs whose file
+is gone are listed and skipped. Exit status 2 on bad arguments, 1 when no run file is found.
+"""
+import argparse
+import csv
+import math
+import os
+import sqlite3
+import subprocess
+import sys
+import tempfile
+
+
+def monotone_cubic(x, y):
+    """Node slopes as analysis/MonotoneInterpolant.cpp: end secants, weighted harmonic means."""
+    n = len(x)
+    delta = [(y[i + 1] - y[i]) / (x[i + 1] - x[i]) for i in range(n - 1)]
+    d = [0.0] * n
+    d[0], d[-1] = delta[0], delta[-1]
+    for i in range(1, n - 1):
+        if delta[i - 1] * delta[i] <= 0:
+            continue
+        h0, h1 = x[i] - x[i - 1], x[i + 1] - x[i]
+        w0, w1 = 2 * h1 + h0, h1 + 2 * h0
+        d[i] = (w0 + w1) / (w0 / delta[i - 1] + w1 / delta[i])
+    return delta, d
+
+
+def cubic_slopes(x, y, d, at):
+    """First and second derivative of the Hermite cubic at `at`."""
+    j = min(len(x) - 2, max([0] + [i for i in range(len(x)) if x[i] <= at]))
+    h = x[j + 1] - x[j]
+    t = (at - x[j]) / h
+    d1 = ((6 * t * t - 6 * t) * (y[j] - y[j + 1]) / h + (3 * t * t - 4 * t + 1) * d[j] +
+          (3 * t * t - 2 * t) * d[j + 1])
+    d2 = ((12 * t - 6) * (y[j] - y[j + 1]) / h + (6 * t - 4) * d[j] + (6 * t - 2) * d[j + 1]) / h
+    return j, d1, d2
+
+
+def shift(samples, mean, slope, curvature):
+    """<nu> - nu_inv with L(nu) = slope (nu - mean) + curvature (nu - mean)^2 / 2."""
+    def ell(v):
+        return slope * v + 0.5 * curvature * v * v
+    # -ln <exp(-L)>, with the largest exponent factored out against overflow.
+    exps = [-ell(v - mean) for v in samples]
+    top = max(exps)
+    target = -(top + math.log(sum(math.exp(e - top) for e in exps) / len(exps)))
+    # The root of C x^2/2 + L' x = target on the rising branch through 0, in the form that stays
+    # accurate when C is small.
+    disc = slope * slope + 2 * curvature * target
+    if slope <= 0 or disc < 0:
+        raise ValueError("ln Pi(nu) does not rise through the run's mean nu")
+    return -2 * target / (slope + math.sqrt(disc))
+
+
+def read_series(path, name, workdir):
+    out = os.path.join(workdir, name + ".txt")
+    subprocess.run(["h5dump", "-d", "/observables/%s/value" % name, "-y", "-w", "0", "-m", "%.17g",
+                    "-o", out, path], check=True, stdout=subprocess.DEVNULL)
+    values = []
+    with open(out) as f:
+        for line in f:
+            line = line.strip().rstrip(",")
+            if line and (line[0].isdigit() or line[0] == "-"):
+                values.append(float(line))
+    os.remove(out)
+    return values
+
+
+def barostat_strain(path):
+    """tau_gamma of the run, from its parameters group (0.5, the default, if absent)."""
+    out = subprocess.run(["h5dump", "-a", "/parameters/barostat_strain", path],
+                         capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        line = line.strip()
+        if line.startswith("(0):"):
+            return float(line.split(":", 1)[1])
+    return 0.5
+
+
+def cv_estimates(databases, gamma, slope, tau_gamma, nu_cp):
+    """K / L' from the constant-volume run files at this Gamma."""
+    lines = []
+    block_strain = tau_gamma / (slope * nu_cp)
+    for db in databases:
+        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
+        rows = con.execute("SELECT nu, seed, equilibrate_strain, run_file, gamma FROM tasks WHERE "
+                           "ensemble = 'constant-volume' AND status = 'done' "
+                           "ORDER BY nu, seed").fetchall()
+        con.close()
+        rows = [r[:4] for r in rows if abs(math.log(r[4] / gamma)) < 1e-6]
+        runs_dir = os.path.splitext(db)[0] + ".runs"
+        for nu, seed, equilibrate, run_file in rows:
+            path = os.path.join(runs_dir, run_file)
+            if not os.path.isfile(path):
+                continue
+            with tempfile.TemporaryDirectory() as work:
+                pi = read_series(path, "pi", work)
+                strain = read_series(path, "strain", work)
+            prod = [(p, s) for p, s in zip(pi, strain) if s >= equilibrate]
+            if len(prod) < 200:
+                continue
+            per = max(1, int(round(block_strain / max(prod[1][1] - prod[0][1], 1e-300))))
+            blocks = [sum(p for p, _ in prod[i:i + per]) / per
+                      for i in range(0, len(prod) - per + 1, per)]
+            blocks = [b for b in blocks if b > 0]
+            k = math.log(sum(blocks) / len(blocks)) - sum(math.log(b) for b in blocks) / len(blocks)
+            lines.append("%19s constant volume nu %.3f seed %d (%s): K = %.3f over blocks of "
+                         "strain %.2g, K/L' = %.2e" % ("", nu, seed, os.path.basename(db), k,
+                                                      per * (prod[1][1] - prod[0][1]), k / slope))
+    return lines
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--flow", required=True, help="constant-volume flow curves CSV (report)")
+    ap.add_argument("--direct", required=True, help="direct-vs-inversion CSV (report)")
+    ap.add_argument("--cv", nargs="*", default=[], metavar="DB",
+                    help="constant-volume databases whose run files give the other estimate")
+    ap.add_argument("databases", nargs="+", help="constant-pressure campaign databases")
+    args = ap.parse_args()
+    for p in [args.flow, args.direct] + args.databases + args.cv:
+        if not os.path.isfile(p):
+            print("ensemble_shift.py: no such file: %s" % p, file=sys.stderr)
+            return 2
+
+    curves = {}
+    with open(args.flow) as f:
+        for r in csv.DictReader(f):
+            curves.setdefault(float(r["gamma"]), []).append((float(r["nu"]), float(r["pi"])))
+    direct = {}
+    with open(args.direct) as f:
+        for r in csv.DictReader(f):
+            direct[(float(r["pi_target"]), float(r["gamma"]))] = r
+
+    found = 0
+    print("Ensemble shift: <nu> at constant pressure minus the constant-volume nu of the same mean Pi")
+    print("predicted from each run's own nu fluctuations (bench/ensemble_shift.py), against the")
+    print("direct-minus-inverted nu of the report (linear-direct.csv).")
+    print("%9s %9s %9s %9s %7s %8s %11s %20s %22s" % (
+        "Pi*", "Gamma", "nu", "std nu", "L'", "L''", "predicted", "range (secants)",
+        "observed"))
+    for db in args.databases:
+        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
+        rows = con.execute("SELECT pi_target, gamma, equilibrate_strain, run_file FROM tasks "
+                           "WHERE ensemble = 'constant-pressure' AND status = 'done' "
+                           "ORDER BY pi_target, gamma").fetchall()
+        con.close()
+        runs_dir = os.path.splitext(db)[0] + ".runs"
+        for pi_target, gamma, equilibrate, run_file in rows:
+            path = os.path.join(runs_dir, run_file)
+            if not os.path.isfile(path):
+                print("%9.3g %9.3g  (run file %s gone: skipped)" % (pi_target, gamma, run_file))
+                continue
+            with tempfile.TemporaryDirectory() as work:
+                nu = read_series(path, "nu", work)
+                strain = read_series(path, "strain", work)
+            samples = [v for v, s in zip(nu, strain) if s >= equilibrate]
+            if len(samples) < 100:
+                print("%9.3g %9.3g  (fewer than 100 production samples: skipped)" % (
+                    pi_target, gamma))
+                continue
+            found += 1
+            mean = sum(samples) / len(samples)
+            std = math.sqrt(sum((v - mean) ** 2 for v in samples) / len(samples))
+            key = min(curves, key=lambda g: abs(math.log(g / gamma)))
+            points = sorted(curves[key])
+            if abs(math.log(key / gamma)) > 1e-6 or len(points) < 2:
+                print("%9.3g %9.3g  (no constant-volume curve at this Gamma: skipped)" % (
+                    pi_target, gamma))
+                continue
+            x = [p[0] for p in points]
+            y = [math.log(p[1]) for p in points]
+            delta, d = monotone_cubic(x, y)
+            j, slope, curvature = cubic_slopes(x, y, d, mean)
+            secants = delta[max(0, j - 1):j + 2]
+            try:
+                predicted = shift(samples, mean, slope, curvature)
+                span = [shift(samples, mean, s, 0.0) for s in (min(secants), max(secants))]
+            except ValueError as e:
+                print("%9.3g %9.3g  (%s: skipped)" % (pi_target, gamma, e))
+                continue
+            rec = direct.get((pi_target, gamma))
+            observed = "-"
+            if rec and rec["inverted_nu"]:
+                diff = float(rec["nu"]) - float(rec["inverted_nu"])
+                err = math.hypot(float(rec["nu_err"]), float(rec["inverted_nu_err"]))
+                observed = "%.2e +- %.2e" % (diff, err)
+            print("%9.3g %9.3g %9.5f %9.2e %7.0f %8.0f %11.2e %9.2e..%.2e %22s" % (
+                pi_target, gamma, mean, std, slope, curvature, predicted, span[0], span[1],
+                observed))
+            for line in cv_estimates(args.cv, gamma, slope, barostat_strain(path), mean):
+                print(line)
+    if not found:
+        print("ensemble_shift.py: no run file found; rerun a constant-pressure task to make one",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Tests of bench/ensemble_shift.py's arithmetic against closed forms."""
+import importlib.util
+import math
+import os
+import random
+import sys
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SPEC = importlib.util.spec_from_file_location(
+    "ensemble_shift", os.path.join(HERE, "..", "..", "bench", "ensemble_shift.py"))
+es = importlib.util.module_from_spec(SPEC)
+SPEC.loader.exec_module(es)
+
+
+class EnsembleShift(unittest.TestCase):
+    def test_gaussian_samples_give_half_the_variance_times_the_slope(self):
+        # For a Gaussian, -ln<exp(-L' x)> / L' = -L' var / 2 exactly, so the shift is L' var / 2.
+        # Antithetic pairs make the sample's odd moments vanish; the sample variance is used.
+        rng = random.Random(7)
+        half = [rng.gauss(0.0, 9e-4) for _ in range(100000)]
+        samples = [0.64 + x for x in half] + [0.64 - x for x in half]
+        var = sum(x * x for x in half) / len(half)
+        got = es.shift(samples, 0.64, 700.0, 0.0)
+        # Fourth cumulant of a finite sample: a relative departure of order 1e-2 at L' std = 0.63.
+        self.assertAlmostEqual(got / (0.5 * 700.0 * var), 1.0, delta=0.01)
+
+    def test_two_point_distribution_with_curvature_matches_the_closed_form(self):
+        # nu = mean +- d with equal weight: <exp(-L)> = exp(-C d^2/2) cosh(L' d), and the shift
+        # solves L' x + C x^2 / 2 = C d^2 / 2 - ln cosh(L' d) for x = -shift.
+        d, slope, curv = 1e-3, 600.0, 5e4
+        samples = [0.64 - d, 0.64 + d]
+        target = 0.5 * curv * d * d - math.log(math.cosh(slope * d))
+        x = (-slope + math.sqrt(slope * slope + 2 * curv * target)) / curv
+        self.assertAlmostEqual(es.shift(samples, 0.64, slope, curv), -x, delta=1e-12)
+        self.assertGreater(es.shift(samples, 0.64, slope, curv), 0.0)
+
+    def test_no_fluctuation_no_shift(self):
+        self.assertAlmostEqual(es.shift([0.64] * 10, 0.64, 800.0, 1e4), 0.0, delta=1e-15)
+
+    def test_cubic_slopes_are_the_node_slopes_at_the_nodes_and_consistent_between(self):
+        x = [0.62, 0.63, 0.635, 0.64, 0.645]
+        y = [math.log(v) for v in (5.3e-8, 4.6e-7, 3.8e-6, 1.0e-4, 5e-4)]
+        delta, d = es.monotone_cubic(x, y)
+        self.assertEqual(d[0], delta[0])
+        self.assertEqual(d[-1], delta[-1])
+        # Interior: the weighted harmonic mean lies between the neighbouring secants.
+        for i in range(1, len(x) - 1):
+            self.assertTrue(min(delta[i - 1], delta[i]) <= d[i] <= max(delta[i - 1], delta[i]))
+        for i in range(len(x) - 1):
+            self.assertAlmostEqual(es.cubic_slopes(x, y, d, x[i])[1], d[i], delta=1e-9 * abs(d[i]))
+        # The second derivative is the derivative of the first (central difference).
+        at, h = 0.6385, 1e-7
+        up, down = es.cubic_slopes(x, y, d, at + h)[1], es.cubic_slopes(x, y, d, at - h)[1]
+        self.assertAlmostEqual(es.cubic_slopes(x, y, d, at)[2], (up - down) / (2 * h),
+                               delta=1e-4 * abs(es.cubic_slopes(x, y, d, at)[2]) + 1.0)
+        # And the first integrates the values: the cubic rises from y[2] to y[3] over [x2, x3].
+        n = 2000
+        step = (x[3] - x[2]) / n
+        integral = sum(es.cubic_slopes(x, y, d, x[2] + (k + 0.5) * step)[1] for k in range(n))
+        self.assertAlmostEqual(integral * step, y[3] - y[2], delta=1e-6)
+
+
+if __name__ == "__main__":
+    sys.exit(0 if unittest.main(exit=False).result.wasSuccessful() else 1)
