@@ -30,6 +30,22 @@ std::string quoted(const std::string& s) {
     return out + "'";
 }
 
+// The value of `#SBATCH --output=`. sbatch reads #SBATCH lines by its own rules, not bash's:
+// whitespace ends the value, and quotes, backslashes and '#' are its own syntax, so a directory
+// holding one of those is refused (the file is for sbatch, and no quoting of ours is portable
+// across its versions); '%' starts one of its file-name patterns (%j), and %% is a literal '%'.
+std::string sbatchOutput(const std::filesystem::path& dir, const std::string& name) {
+    const std::string d = dir.string();
+    if (d.find_first_of(" \t\n\r\v\f\"'\\#") != std::string::npos)
+        throwInvalid("campaign directory '" + d +
+                     "' holds whitespace, a quote, a backslash or '#', which an #SBATCH line "
+                     "cannot carry; move the campaign to a plainer path");
+    std::string out;
+    for (char c : d)
+        out += c == '%' ? std::string("%%") : std::string(1, c);
+    return out + "/" + name + "-slurm-%j.out";
+}
+
 // The campaigns' names, "a", "a and b", "a, b and c".
 std::string names(const std::vector<Campaign>& cs) {
     std::string out;
@@ -61,7 +77,7 @@ std::string sbatchScript(const SlurmOptions& o, const std::vector<Campaign>& cs,
     // SIGTERM to every rank two minutes before the limit: running tasks checkpoint, rank 0
     // records them as pending, and the job ends before the SIGKILL.
     s += "#SBATCH --signal=TERM@120\n";
-    s += "#SBATCH --output=" + (dir / (c.name + "-slurm-%j.out")).string() + "\n";
+    s += "#SBATCH --output=" + sbatchOutput(dir, c.name) + "\n";
     s += "set -euo pipefail\n";
     s += "cd " + quoted(dir.string()) + "\n";
     s += "# One worker per node with all of its CPUs, plus rank 0, the coordinator and only "
@@ -133,13 +149,27 @@ void addSlurmCommand(CLI::App& app) {
         for (const std::filesystem::path& campaign : campaigns)
             targets += (targets.empty() ? "" : " ") + quoted(campaign.string());
         {
-            std::ofstream out(script);
-            out << sbatchScript(*o, cs, binary, campaigns);
-            if (!out.flush())
+            // Written beside it and renamed over it: a failed write leaves an older script whole.
+            const std::string text = sbatchScript(*o, cs, binary, campaigns); // may refuse
+            const std::filesystem::path partial = script.string() + ".partial";
+            std::ofstream out(partial);
+            out << text;
+            if (!out.flush()) {
+                out.close();
+                std::error_code ignored;
+                std::filesystem::remove(partial, ignored);
                 throw Error(ErrorCode::Storage, script.string() + ": cannot write the script");
+            }
+            out.close();
+            std::error_code ec;
+            std::filesystem::permissions(partial, std::filesystem::perms::owner_exec,
+                                         std::filesystem::perm_options::add, ec);
+            if (!ec) std::filesystem::rename(partial, script, ec);
+            if (ec) {
+                std::filesystem::remove(partial, ec);
+                throw Error(ErrorCode::Storage, script.string() + ": cannot write the script");
+            }
         }
-        std::filesystem::permissions(script, std::filesystem::perms::owner_exec,
-                                     std::filesystem::perm_options::add);
         std::printf("wrote %s (%d nodes, time limit %s)\n"
                     "submit it:      sbatch %s\n"
                     "watch it:       jamsweep status %s   (see docs/cluster.md while it runs)\n"

@@ -99,6 +99,13 @@ int availableCpus() {
     return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
+// One database, however its path was spelled (relative, with "..", through a symlink).
+std::string databaseKey(const ResultStore& store) {
+    std::error_code ec;
+    const std::filesystem::path p = std::filesystem::weakly_canonical(store.path(), ec);
+    return (ec ? std::filesystem::absolute(store.path()) : p).string();
+}
+
 } // namespace
 
 // ---- rank 0 ----
@@ -119,6 +126,8 @@ struct FarmCoordinator::State {
     // Tasks of lost workers, by database and id: never handed out again by this process (another
     // campaign of the same database may share them), since the lost worker may still be writing
     // their run files.
+    // Keyed by the database's canonical path, so that another spelling of it in a later run is
+    // the same database.
     std::set<std::pair<std::string, std::int64_t>> given_up;
     // The id the next task gets on the wire: unique over every run of this coordinator and every
     // database (a database's task ids are not), so that a lost worker's late outcome of an
@@ -170,7 +179,7 @@ SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOp
     std::vector<std::filesystem::path> runs;
     for (SweepSource& k : sources) {
         runs.push_back(std::filesystem::absolute(k.store->runsDirectory()));
-        const std::string db = k.store->path().string();
+        const std::string db = databaseKey(*k.store);
         std::erase_if(k.tasks, [&](const TaskRow& t) { return s.given_up.count({db, t.id}) > 0; });
     }
     MergedTasks merged = mergeSources(sources, opt.order, runs);
@@ -250,7 +259,7 @@ SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOp
             // Its time on the task is lost with it: the task's CPU time becomes unknown, until a
             // later segment resumes from a checkpoint that carries the run's CPU time.
             storeOf(i).markInterrupted(tasks[i].id, 0.0, std::nullopt);
-            s.given_up.insert({storeOf(i).path().string(), tasks[i].id});
+            s.given_up.insert({databaseKey(storeOf(i)), tasks[i].id});
             ++report.interrupted;
             if (opt.progress) opt.progress->finished(i, o);
         }

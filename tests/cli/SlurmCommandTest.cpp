@@ -135,3 +135,50 @@ TEST(SlurmCommand, SeveralCampaignsRunInOneJobNamedAfterTheFirst) {
     EXPECT_EQ(bad.exit_code, 2) << bad.out;
     EXPECT_FALSE(fs::exists(script));
 }
+
+// The log path goes on an #SBATCH line, which sbatch parses by its own rules: '%' is doubled (it
+// starts sbatch's file-name patterns), and a directory that line cannot carry is refused before
+// anything is written.
+TEST(SlurmCommand, TheLogPathSurvivesSbatchsParsingOrIsRefused) {
+    const fs::path base = freshDir("paths");
+    const fs::path percent = base / "run%1";
+    fs::create_directories(percent);
+    std::ofstream(percent / "c.toml") << kCampaign;
+    auto o = runJamsweep("slurm '" + (percent / "c.toml").string() + "'");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    const std::string s = slurp(percent / "slurmy.sbatch");
+    const std::string want =
+        "#SBATCH --output=" + fs::absolute(base).string() + "/run%%1/slurmy-slurm-%j.out\n";
+    EXPECT_NE(s.find(want), std::string::npos) << s;
+    EXPECT_EQ(std::system(("bash -n '" + (percent / "slurmy.sbatch").string() + "'").c_str()), 0);
+    for (const char* name : {"with space", "hash#dir", "quote\"dir"}) {
+        const fs::path d = base / name;
+        fs::create_directories(d);
+        std::ofstream(d / "c.toml") << kCampaign;
+        o = runJamsweep("slurm '" + (d / "c.toml").string() + "'");
+        EXPECT_EQ(o.exit_code, 2) << name << ": " << o.out;
+        EXPECT_NE(o.out.find("cannot carry"), std::string::npos) << o.out;
+        EXPECT_EQ(o.out.find('\n'), o.out.size() - 1) << "one line: " << o.out;
+        EXPECT_FALSE(fs::exists(d / "slurmy.sbatch")) << name;
+    }
+}
+
+// A script that cannot be written is a storage error in one line, and leaves nothing behind.
+TEST(SlurmCommand, AnUnwritableScriptIsAStorageErrorAndLeavesNothing) {
+    const fs::path d = freshDir("unwritable");
+    const fs::path target = d / "no-such-dir" / "job.sbatch";
+    const auto o = runJamsweep("slurm " + (d / "c.toml").string() + " --output " + target.string());
+    EXPECT_EQ(o.exit_code, 4) << o.out;
+    EXPECT_NE(o.out.find("cannot write the script"), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find('\n'), o.out.size() - 1) << "one line: " << o.out;
+    EXPECT_FALSE(fs::exists(d / "no-such-dir"));
+    // Over an existing script, the new one replaces it whole (and no partial file is left).
+    std::ofstream(d / "job.sbatch") << "old\n";
+    const auto ok = runJamsweep("slurm " + (d / "c.toml").string() + " --output " +
+                                (d / "job.sbatch").string());
+    ASSERT_EQ(ok.exit_code, 0) << ok.out;
+    EXPECT_EQ(slurp(d / "job.sbatch").rfind("#!/bin/bash\n", 0), 0u);
+    EXPECT_FALSE(fs::exists(d / "job.sbatch.partial"));
+    EXPECT_TRUE((fs::status(d / "job.sbatch").permissions() & fs::perms::owner_exec) !=
+                fs::perms::none);
+}

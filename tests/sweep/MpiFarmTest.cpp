@@ -134,6 +134,28 @@ const test::TaskResults& faultsReference() {
     return ref;
 }
 
+// A copy of a campaign text under another name and seeds: a second database for one job.
+std::string renamed(const char* text, const std::string& from, const std::string& to,
+                    const std::string& seeds) {
+    return std::regex_replace(std::regex_replace(std::string(text), std::regex(from), to),
+                              std::regex("seeds = \\[1, 2\\]"), "seeds = " + seeds);
+}
+
+// `run c.toml second.toml`, under mpirun with 3 ranks (one thread a worker) or on its own with
+// `threads` threads; the second campaign's text is written beside c.toml first.
+std::vector<std::string> twoCampaigns(const fs::path& dir, const std::string& second,
+                                      const std::string& text, bool mpi, const char* threads,
+                                      const std::vector<std::string>& extra = {}) {
+    std::ofstream(dir / second) << text;
+    std::vector<std::string> args;
+    if (mpi) args = {JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "3"};
+    args.insert(args.end(), {JAMSWEEP_BINARY, "run", (dir / "c.toml").string(),
+                             (dir / second).string(), "--threads", mpi ? "1" : threads});
+    if (mpi) args.push_back("--mpi");
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+}
+
 } // namespace
 
 TEST(MpiFarm, MatchesTheRunWithoutMpiBitForBit) {
@@ -257,18 +279,11 @@ TEST(MpiFarm, SigtermToMpirunCheckpointsAndTheRerunResumes) {
 // database, although the two databases number their tasks alike (1, 2, ...): the farm gives every
 // task its own id on the wire. Bit for bit the run without MPI.
 TEST(MpiFarm, SeveralDatabasesRunInOneJobEachTaskRecordedInItsOwn) {
-    const std::string other = std::regex_replace(
-        std::regex_replace(std::string(kSmall), std::regex("mpi-small"), "other"),
-        std::regex("seeds = \\[1, 2\\]"), "seeds = [3]");
+    const std::string other = renamed(kSmall, "mpi-small", "other", "[3]");
     ASSERT_NE(other.find("seeds = [3]"), std::string::npos);
     auto both = [&](const fs::path& dir, bool mpi) {
-        std::ofstream(dir / "other.toml") << other;
-        std::vector<std::string> args;
-        if (mpi) args = {JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "3"};
-        args.insert(args.end(), {JAMSWEEP_BINARY, "run", (dir / "c.toml").string(),
-                                 (dir / "other.toml").string(), "--threads", "1"});
-        if (mpi) args.push_back("--mpi");
-        return waitExit(test::spawnProcess(args, dir / "log.txt"));
+        return waitExit(
+            test::spawnProcess(twoCampaigns(dir, "other.toml", other, mpi, "1"), dir / "log.txt"));
     };
     const fs::path plain = makeCampaign("several-plain", kSmall);
     ASSERT_EQ(both(plain, false), 0) << slurp(plain / "log.txt");
@@ -282,4 +297,40 @@ TEST(MpiFarm, SeveralDatabasesRunInOneJobEachTaskRecordedInItsOwn) {
                              test::taskResults(plain / "mpi-small.sqlite"), 8);
     test::expectBitwiseEqual(test::taskResults(farm / "other.sqlite"),
                              test::taskResults(plain / "other.sqlite"), 4);
+}
+
+// A worker lost while two databases run: each database gets its own tasks of that worker back as
+// pending (the wire ids map back to the right one), nothing is left running in either, and a rerun
+// without MPI finishes both bit for bit as runs that were never interrupted.
+TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesEachItsTasksBack) {
+    const std::string second_text = renamed(kFaults, "mpi-faults", "faults-b", "[3, 4]");
+    ASSERT_NE(second_text.find("seeds = [3, 4]"), std::string::npos);
+    auto command = [&](const fs::path& dir, bool mpi) {
+        return twoCampaigns(dir, "b.toml", second_text, mpi, "2",
+                            mpi ? std::vector<std::string>{"--heartbeat-timeout", "3"}
+                                : std::vector<std::string>{});
+    };
+    const fs::path plain = makeCampaign("silent-two-plain", kFaults);
+    ASSERT_EQ(waitExit(test::spawnProcess(command(plain, false), plain / "log.txt")), 0)
+        << slurp(plain / "log.txt");
+    const fs::path dir = makeCampaign("silent-two", kFaults);
+    const pid_t job = test::spawnProcess(command(dir, true), dir / "log.txt");
+    const pid_t worker = workerPid(dir / "log.txt", 2);
+    ASSERT_GT(worker, 0) << slurp(dir / "log.txt");
+    ASSERT_TRUE(waitForFirstCheckpoint(dir, job));
+    ASSERT_EQ(kill(worker, SIGSTOP), 0);
+    const int code = waitExit(job);
+    kill(worker, SIGKILL);
+    const std::string log = slurp(dir / "log.txt");
+    EXPECT_NE(code, 0) << log;
+    EXPECT_NE(log.find("has not answered"), std::string::npos) << log;
+    const fs::path a = dir / "mpi-faults.sqlite", b = dir / "faults-b.sqlite";
+    EXPECT_EQ(count(a, "status = 'running'"), 0) << log;
+    EXPECT_EQ(count(b, "status = 'running'"), 0) << log;
+    EXPECT_GE(count(a, "status = 'pending'") + count(b, "status = 'pending'"), 1) << log;
+    ASSERT_EQ(waitExit(test::spawnProcess(command(dir, false), dir / "log.txt")), 0)
+        << slurp(dir / "log.txt");
+    test::expectBitwiseEqual(test::taskResults(a), test::taskResults(plain / "mpi-faults.sqlite"),
+                             8);
+    test::expectBitwiseEqual(test::taskResults(b), test::taskResults(plain / "faults-b.sqlite"), 8);
 }
