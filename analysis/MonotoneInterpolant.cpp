@@ -7,6 +7,20 @@
 
 namespace jamsweep::analysis {
 
+namespace {
+
+// The slope at an end node from its interval (width h0, secant d0) and the next one in (h1, d1):
+// exact for a quadratic; set to 0 where it has the wrong sign, and to 3 d0 where the data turn
+// and it is steeper than that, the bounds within which the cubic stays monotone.
+double endSlope(double h0, double h1, double d0, double d1) {
+    const double d = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (d * d0 <= 0.0) return 0.0;
+    if (d0 * d1 < 0.0 && std::abs(d) > 3.0 * std::abs(d0)) return 3.0 * d0;
+    return d;
+}
+
+} // namespace
+
 MonotoneInterpolant::MonotoneInterpolant(std::vector<double> x, std::vector<double> y)
     : m_x(std::move(x)), m_y(std::move(y)) {
     const std::size_t n = m_x.size();
@@ -18,10 +32,19 @@ MonotoneInterpolant::MonotoneInterpolant(std::vector<double> x, std::vector<doub
     std::vector<double> delta(n - 1);
     for (std::size_t i = 0; i + 1 < n; ++i)
         delta[i] = (m_y[i + 1] - m_y[i]) / (m_x[i + 1] - m_x[i]);
-    // End slopes: the end secants, which never break monotonicity on the end intervals.
+    // End slopes: the three-point one-sided formula, limited to keep the shape (Moler's pchip,
+    // Numerical Computing with MATLAB, sec. 3.6). The end secant alone, used before, misses the
+    // curvature of a steep convex ln Pi(nu) on its last interval: on ln Pi = -3 ln(0.645 - nu)
+    // with nodes 0.005 apart it put nu* up to 2.9e-4 off there, this 1.5e-4
+    // (bench/inversion_leave_one_out.py).
     m_d.assign(n, 0.0);
-    m_d[0] = delta[0];
-    m_d[n - 1] = delta[n - 2];
+    if (n == 2) {
+        m_d[0] = m_d[1] = delta[0];
+    } else {
+        m_d[0] = endSlope(m_x[1] - m_x[0], m_x[2] - m_x[1], delta[0], delta[1]);
+        m_d[n - 1] =
+            endSlope(m_x[n - 1] - m_x[n - 2], m_x[n - 2] - m_x[n - 3], delta[n - 2], delta[n - 3]);
+    }
     for (std::size_t i = 1; i + 1 < n; ++i) {
         if (delta[i - 1] * delta[i] <= 0.0) continue; // a local extremum: flat there
         // Weighted harmonic mean of the neighbouring secants (Fritsch & Butland), which keeps

@@ -1,6 +1,8 @@
 #pragma once
 // Monotone piecewise-cubic Hermite interpolation (Fritsch & Carlson, SIAM J. Numer. Anal. 17, 238
-// (1980)): through monotone data it never overshoots, so it can be inverted uniquely.
+// (1980)): through monotone data it never overshoots, so it can be inverted uniquely. Inner slopes
+// are the weighted harmonic means of the secants (Fritsch & Butland), end slopes the limited
+// three-point formula (Moler's pchip): MATLAB's pchip and SciPy's PchipInterpolator.
 #include <vector>
 
 namespace jamsweep::analysis {

@@ -9,14 +9,16 @@ and s independent of nu. Then:
   - at constant pressure Pi* the run samples nu_t = L^-1(ln Pi* - s_t), so s_t = ln Pi* - L(nu_t);
   - at constant volume <Pi>(nu) = exp(L(nu)) <exp s>, so the inversion finds
     L(nu_inv) = -ln < exp(-L(nu_t)) >, the average over the run's own samples;
-  - the shift <nu_t> - nu_inv > 0 wherever L rises. To second order it is
-    (1/2) var(nu) (L' - L''/L'), an O(1/N) difference of ensembles.
+  - the shift <nu_t> - nu_inv is > 0 where L rises and exp(-L) is convex (L'' < L'^2). To
+    second order it is (1/2) var(nu) (L' - L''/L'): a difference of ensembles, which the
+    fluctuations of a finite box make.
 No free parameter: var(nu) and its distribution come from the run file, L' and L'' from the
 constant-volume flow curves at the run's Gamma (the monotone cubic of `jamsweep invert`, mirrored
 here; and, as a range, the secants of the bracketing interval and its neighbours).
 
 The same model predicts the shift from the other side, from constant-volume runs at the same Gamma
-(--cv DB...): K = ln<Pi> - <ln Pi> = ln<exp s> - <s>, so the shift is K / L'. Pi is averaged over
+(--cv DB...): K = ln<Pi> - <ln Pi> = ln<exp s> - <s>, so the shift is K / L' to first order and
+K / L' (1 - L''/L'^2) to second. Pi is averaged over
 blocks of the barostat's effective time first, tau_gamma / (L' nu) in strain (the feedback
 d ln L_z/dt = (P - Pi*)/(Pi* tau) acting on a Pi that moves by L' nu per unit ln V): faster
 fluctuations show at constant pressure as Pi, not as nu. A constant-volume run sits at a grid nu,
@@ -38,12 +40,27 @@ import sys
 import tempfile
 
 
+def end_slope(h0, h1, d0, d1):
+    """The limited three-point end slope of analysis/MonotoneInterpolant.cpp (Moler's pchip)."""
+    d = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1)
+    if d * d0 <= 0:
+        return 0.0
+    if d0 * d1 < 0 and abs(d) > 3 * abs(d0):
+        return 3 * d0
+    return d
+
+
 def monotone_cubic(x, y):
-    """Node slopes as analysis/MonotoneInterpolant.cpp: end secants, weighted harmonic means."""
+    """Node slopes as analysis/MonotoneInterpolant.cpp: limited three-point ends, weighted
+    harmonic means inside."""
     n = len(x)
     delta = [(y[i + 1] - y[i]) / (x[i + 1] - x[i]) for i in range(n - 1)]
     d = [0.0] * n
-    d[0], d[-1] = delta[0], delta[-1]
+    if n == 2:
+        d[0] = d[1] = delta[0]
+    else:
+        d[0] = end_slope(x[1] - x[0], x[2] - x[1], delta[0], delta[1])
+        d[-1] = end_slope(x[-1] - x[-2], x[-2] - x[-3], delta[-1], delta[-2])
     for i in range(1, n - 1):
         if delta[i - 1] * delta[i] <= 0:
             continue
@@ -94,6 +111,24 @@ def read_series(path, name, workdir):
     return values
 
 
+def read_flow_curves(path):
+    """{Gamma: [(nu, Pi), ...]} from a report's <law>-flow-curves.csv."""
+    curves = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            curves.setdefault(float(r["gamma"]), []).append((float(r["nu"]), float(r["pi"])))
+    return curves
+
+
+def missing(paths, program):
+    """The first path that is not a file, said on stderr; None if all are there."""
+    for p in paths:
+        if not os.path.isfile(p):
+            print("%s: no such file: %s" % (program, p), file=sys.stderr)
+            return p
+    return None
+
+
 def barostat_strain(path):
     """tau_gamma of the run, from its parameters group (0.5, the default, if absent)."""
     out = subprocess.run(["h5dump", "-a", "/parameters/barostat_strain", path],
@@ -105,8 +140,8 @@ def barostat_strain(path):
     return 0.5
 
 
-def cv_estimates(databases, gamma, slope, tau_gamma, nu_cp):
-    """K / L' from the constant-volume run files at this Gamma."""
+def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
+    """K / L' (1 - L''/L'^2), to second order, from the constant-volume run files at this Gamma."""
     lines = []
     block_strain = tau_gamma / (slope * nu_cp)
     for db in databases:
@@ -132,9 +167,11 @@ def cv_estimates(databases, gamma, slope, tau_gamma, nu_cp):
                       for i in range(0, len(prod) - per + 1, per)]
             blocks = [b for b in blocks if b > 0]
             k = math.log(sum(blocks) / len(blocks)) - sum(math.log(b) for b in blocks) / len(blocks)
-            lines.append("%19s constant volume nu %.3f seed %d (%s): K = %.3f over blocks of "
-                         "strain %.2g, K/L' = %.2e" % ("", nu, seed, os.path.basename(db), k,
-                                                      per * (prod[1][1] - prod[0][1]), k / slope))
+            lines.append("%19s CV side, nu %.3f seed %d (%s): K = %.3f over blocks of "
+                         "strain %.2g, shift %.2e" % (
+                             "", nu, seed, os.path.basename(db), k,
+                             per * (prod[1][1] - prod[0][1]),
+                             k / slope * (1 - curvature / slope ** 2)))
     return lines
 
 
@@ -146,15 +183,10 @@ def main():
                     help="constant-volume databases whose run files give the other estimate")
     ap.add_argument("databases", nargs="+", help="constant-pressure campaign databases")
     args = ap.parse_args()
-    for p in [args.flow, args.direct] + args.databases + args.cv:
-        if not os.path.isfile(p):
-            print("ensemble_shift.py: no such file: %s" % p, file=sys.stderr)
-            return 2
+    if missing([args.flow, args.direct] + args.databases + args.cv, "ensemble_shift.py"):
+        return 2
 
-    curves = {}
-    with open(args.flow) as f:
-        for r in csv.DictReader(f):
-            curves.setdefault(float(r["gamma"]), []).append((float(r["nu"]), float(r["pi"])))
+    curves = read_flow_curves(args.flow)
     direct = {}
     with open(args.direct) as f:
         for r in csv.DictReader(f):
@@ -162,10 +194,12 @@ def main():
 
     found = 0
     print("Ensemble shift: <nu> at constant pressure minus the constant-volume nu of the same mean Pi")
-    print("predicted from each run's own nu fluctuations (bench/ensemble_shift.py), against the")
-    print("direct-minus-inverted nu of the report (linear-direct.csv).")
+    print("(bench/ensemble_shift.py), against the direct-minus-inverted nu of the report")
+    print("(linear-direct.csv). CP side: from the run's own nu samples, with L' and L'' of the cubic")
+    print("at its nu (and, as a range, with the neighbouring secants and no curvature). CV side:")
+    print("K/L' (1 - L''/L'^2), K = ln<Pi> - <ln Pi> of constant-volume runs at the same Gamma.")
     print("%9s %9s %9s %9s %7s %8s %11s %20s %22s" % (
-        "Pi*", "Gamma", "nu", "std nu", "L'", "L''", "predicted", "range (secants)",
+        "Pi*", "Gamma", "nu", "std nu", "L'", "L''", "CP side", "secants, L''=0",
         "observed"))
     for db in args.databases:
         con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
@@ -216,7 +250,8 @@ def main():
             print("%9.3g %9.3g %9.5f %9.2e %7.0f %8.0f %11.2e %9.2e..%.2e %22s" % (
                 pi_target, gamma, mean, std, slope, curvature, predicted, span[0], span[1],
                 observed))
-            for line in cv_estimates(args.cv, gamma, slope, barostat_strain(path), mean):
+            for line in cv_estimates(args.cv, gamma, slope, curvature, barostat_strain(path),
+                                     mean):
                 print(line)
     if not found:
         print("ensemble_shift.py: no run file found; rerun a constant-pressure task to make one",

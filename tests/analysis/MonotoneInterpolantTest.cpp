@@ -65,3 +65,42 @@ TEST(MonotoneInterpolant, RefusesUnsortedOrTooFewPoints) {
     EXPECT_THROW(MonotoneInterpolant({1.0, 1.0}, {1.0, 2.0}), Error);
     EXPECT_THROW(MonotoneInterpolant({2.0, 1.0}, {1.0, 2.0}), Error);
 }
+
+// The slopes at the knots, by hand. Inside: the weighted harmonic mean of Fritsch & Butland,
+// (w0 + w1) / (w0/d0 + w1/d1) with w0 = 2 h1 + h0, w1 = h1 + 2 h0; on x = 0, 1, 3 and y = 0, 1, 5
+// (secants 1 and 2, h = 1 and 2) that is 9 / (5 + 2) = 9/7 (the weights swapped would give
+// 9/6.5). At the ends: the three-point formula, exact on a quadratic, limited as Moler's pchip.
+TEST(MonotoneInterpolant, KnotSlopesAreTheHarmonicMeansInsideAndThreePointAtTheEnds) {
+    const MonotoneInterpolant f({0.0, 1.0, 3.0}, {0.0, 1.0, 5.0});
+    EXPECT_NEAR(f.derivative(1.0), 9.0 / 7.0, 1e-12);
+    // y = x^2 on uneven knots: the end formula gives 2 x at both ends exactly.
+    const MonotoneInterpolant q({0.0, 0.5, 1.5, 2.0}, {0.0, 0.25, 2.25, 4.0});
+    EXPECT_NEAR(q.derivative(0.0), 0.0, 1e-12);
+    EXPECT_NEAR(q.derivative(2.0), 4.0, 1e-12);
+    // The formula's sign against the end secant's: flat (secants 0.1 then 4.9).
+    EXPECT_EQ(MonotoneInterpolant({0.0, 1.0, 2.0}, {0.0, 0.1, 5.0}).derivative(0.0), 0.0);
+    // Data that turn (secants 1 then -11): at most 3 times the end secant.
+    EXPECT_NEAR(MonotoneInterpolant({0.0, 1.0, 2.0}, {0.0, 1.0, -10.0}).derivative(0.0), 3.0,
+                1e-12);
+    // Two knots: the line.
+    EXPECT_NEAR(MonotoneInterpolant({0.0, 2.0}, {1.0, 2.0}).derivative(0.0), 0.5, 1e-12);
+}
+
+// On a steep convex curve like ln Pi(nu) near jamming at a slow rate, the last interval is where
+// the end slope matters: ln Pi = -3 ln(0.645 - nu) on knots 0.005 apart. With the end secant
+// there, the inverse was 2.9e-4 off on [0.635, 0.640] (bench/inversion_leave_one_out.py's test
+// curve); the three-point slope halves that (1.5e-4), and the cubic stays monotone.
+TEST(MonotoneInterpolant, TheLastIntervalOfASteepConvexCurveIsFollowed) {
+    auto curve = [](double nu) { return -3.0 * std::log((0.645 - nu) / 0.01); };
+    std::vector<double> x, y;
+    for (int k = 0; k <= 8; ++k)
+        x.push_back(0.60 + 0.005 * k), y.push_back(curve(x.back()));
+    const MonotoneInterpolant f(x, y);
+    double worst = 0.0, prev = -1e300;
+    for (double nu = 0.6351; nu < 0.6399; nu += 1e-4) {
+        worst = std::max(worst, std::abs(f.inverse(curve(nu)) - nu));
+        EXPECT_GT(f(nu), prev);
+        prev = f(nu);
+    }
+    EXPECT_LT(worst, 2e-4);
+}

@@ -43,8 +43,18 @@ class EnsembleShift(unittest.TestCase):
         x = [0.62, 0.63, 0.635, 0.64, 0.645]
         y = [math.log(v) for v in (5.3e-8, 4.6e-7, 3.8e-6, 1.0e-4, 5e-4)]
         delta, d = es.monotone_cubic(x, y)
-        self.assertEqual(d[0], delta[0])
-        self.assertEqual(d[-1], delta[-1])
+        # The same slopes by hand as tests/analysis/MonotoneInterpolantTest.cpp holds the C++ to:
+        # inside, (w0 + w1) / (w0/d0 + w1/d1) = 9/7 on x = 0, 1, 3, y = 0, 1, 5 (9/6.5 with the
+        # weights swapped).
+        _, hd = es.monotone_cubic([0.0, 1.0, 3.0], [0.0, 1.0, 5.0])
+        self.assertAlmostEqual(hd[1], 9.0 / 7.0, delta=1e-12)
+        # End slopes: the limited three-point formula, exact on a quadratic (as in the C++).
+        qx = [0.0, 0.5, 1.5, 2.0]
+        _, qd = es.monotone_cubic(qx, [v * v for v in qx])
+        self.assertAlmostEqual(qd[0], 0.0, delta=1e-12)
+        self.assertAlmostEqual(qd[-1], 4.0, delta=1e-12)
+        self.assertEqual(es.end_slope(1.0, 1.0, 0.1, 4.9), 0.0)  # wrong sign: flat
+        self.assertEqual(es.end_slope(1.0, 1.0, 1.0, -11.0), 3.0)  # a turn: at most 3 d0
         # Interior: the weighted harmonic mean lies between the neighbouring secants.
         for i in range(1, len(x) - 1):
             self.assertTrue(min(delta[i - 1], delta[i]) <= d[i] <= max(delta[i - 1], delta[i]))
