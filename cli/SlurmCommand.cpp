@@ -46,6 +46,44 @@ std::string sbatchOutput(const std::filesystem::path& dir, const std::string& na
     return out + "/" + name + "-slurm-%j.out";
 }
 
+// A path made absolute, as a project error if the working directory is gone.
+std::filesystem::path absolutePath(const std::string& p) {
+    std::error_code ec;
+    std::filesystem::path out = std::filesystem::absolute(p, ec);
+    if (ec) throw Error(ErrorCode::Storage, p + ": " + ec.message());
+    return out;
+}
+
+// Written beside the target and renamed over it, so that a failed write leaves an older script
+// whole. A `.partial` already there is someone else's: refused, not removed.
+void writeReplacing(const std::filesystem::path& script, const std::string& text) {
+    namespace fs = std::filesystem;
+    const fs::path partial = script.string() + ".partial";
+    auto fail = [&](const std::string& why) {
+        throw Error(ErrorCode::Storage,
+                    script.string() + ": cannot write the script (" + why + ")");
+    };
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(partial, ec))) fail(partial.string() + " is in the way");
+    {
+        std::ofstream out(partial);
+        if (!out) fail("cannot create " + partial.string());
+        out << text;
+        out.close();
+        if (out.fail()) {
+            fs::remove(partial, ec);
+            fail("the write failed");
+        }
+    }
+    fs::permissions(partial, fs::perms::owner_exec, fs::perm_options::add, ec);
+    if (!ec) fs::rename(partial, script, ec);
+    if (ec) {
+        const std::string why = ec.message();
+        fs::remove(partial, ec);
+        fail(why);
+    }
+}
+
 // The campaigns' names, "a", "a and b", "a, b and c".
 std::string names(const std::vector<Campaign>& cs) {
     std::string out;
@@ -129,7 +167,7 @@ void addSlurmCommand(CLI::App& app) {
         std::vector<std::filesystem::path> campaigns;
         for (const std::string& f : o->files) {
             cs.push_back(loadCampaign(f)); // refuse a bad file now, not in the queue
-            campaigns.push_back(std::filesystem::absolute(f));
+            campaigns.push_back(absolutePath(f));
         }
         // Two texts of one campaign name beside each other share a database, which run refuses:
         // say so now, not after the job has waited in the queue.
@@ -141,35 +179,16 @@ void addSlurmCommand(CLI::App& app) {
                     throwInvalid(o->files[i] + " and " + o->files[j] +
                                  " are two texts of campaign " + cs[i].name +
                                  ", whose database they would share");
-        const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe");
+        std::error_code ec;
+        const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", ec);
+        if (ec) throw Error(ErrorCode::Storage, "cannot find this program's path: " + ec.message());
         const std::filesystem::path script =
             o->output.empty() ? campaigns.front().parent_path() / (cs.front().name + ".sbatch")
-                              : std::filesystem::absolute(o->output);
+                              : absolutePath(o->output);
         std::string targets;
         for (const std::filesystem::path& campaign : campaigns)
             targets += (targets.empty() ? "" : " ") + quoted(campaign.string());
-        {
-            // Written beside it and renamed over it: a failed write leaves an older script whole.
-            const std::string text = sbatchScript(*o, cs, binary, campaigns); // may refuse
-            const std::filesystem::path partial = script.string() + ".partial";
-            std::ofstream out(partial);
-            out << text;
-            if (!out.flush()) {
-                out.close();
-                std::error_code ignored;
-                std::filesystem::remove(partial, ignored);
-                throw Error(ErrorCode::Storage, script.string() + ": cannot write the script");
-            }
-            out.close();
-            std::error_code ec;
-            std::filesystem::permissions(partial, std::filesystem::perms::owner_exec,
-                                         std::filesystem::perm_options::add, ec);
-            if (!ec) std::filesystem::rename(partial, script, ec);
-            if (ec) {
-                std::filesystem::remove(partial, ec);
-                throw Error(ErrorCode::Storage, script.string() + ": cannot write the script");
-            }
-        }
+        writeReplacing(script, sbatchScript(*o, cs, binary, campaigns)); // the latter may refuse
         std::printf("wrote %s (%d nodes, time limit %s)\n"
                     "submit it:      sbatch %s\n"
                     "watch it:       jamsweep status %s   (see docs/cluster.md while it runs)\n"

@@ -103,7 +103,9 @@ int availableCpus() {
 std::string databaseKey(const ResultStore& store) {
     std::error_code ec;
     const std::filesystem::path p = std::filesystem::weakly_canonical(store.path(), ec);
-    return (ec ? std::filesystem::absolute(store.path()) : p).string();
+    if (!ec) return p.string();
+    const std::filesystem::path a = std::filesystem::absolute(store.path(), ec);
+    return (ec ? store.path() : a).string();
 }
 
 } // namespace

@@ -181,4 +181,14 @@ TEST(SlurmCommand, AnUnwritableScriptIsAStorageErrorAndLeavesNothing) {
     EXPECT_FALSE(fs::exists(d / "job.sbatch.partial"));
     EXPECT_TRUE((fs::status(d / "job.sbatch").permissions() & fs::perms::owner_exec) !=
                 fs::perms::none);
+    // A write that fails leaves the script that was there whole: here the partial file's place
+    // is taken (a non-empty directory), which is refused and left alone.
+    const std::string before = slurp(d / "job.sbatch");
+    fs::create_directories(d / "job.sbatch.partial" / "x");
+    const auto blocked = runJamsweep("slurm " + (d / "c.toml").string() + " --output " +
+                                     (d / "job.sbatch").string());
+    EXPECT_EQ(blocked.exit_code, 4) << blocked.out;
+    EXPECT_NE(blocked.out.find("in the way"), std::string::npos) << blocked.out;
+    EXPECT_EQ(slurp(d / "job.sbatch"), before);
+    EXPECT_TRUE(fs::is_directory(d / "job.sbatch.partial" / "x"));
 }

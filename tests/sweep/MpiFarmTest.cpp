@@ -11,6 +11,7 @@
 #include <fstream>
 #include <regex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "ProcessHelpers.hpp"
@@ -118,8 +119,9 @@ pid_t workerPid(const fs::path& log, int rank) {
 
 // Waits for the fault campaign's first checkpoint; if it never comes, ends the job (so that no
 // mpirun is left behind) and says why.
-::testing::AssertionResult waitForFirstCheckpoint(const fs::path& dir, pid_t job) {
-    if (test::waitForRunFiles(dir / "mpi-faults.runs", 1)) return ::testing::AssertionSuccess();
+::testing::AssertionResult waitForFirstCheckpoint(const fs::path& dir, pid_t job,
+                                                  const std::string& campaign = "mpi-faults") {
+    if (test::waitForRunFiles(dir / (campaign + ".runs"), 1)) return ::testing::AssertionSuccess();
     kill(job, SIGKILL);
     waitExit(job);
     return ::testing::AssertionFailure() << "no checkpoint came:\n" << slurp(dir / "log.txt");
@@ -141,16 +143,20 @@ std::string renamed(const char* text, const std::string& from, const std::string
                               std::regex("seeds = \\[1, 2\\]"), "seeds = " + seeds);
 }
 
-// `run c.toml second.toml`, under mpirun with 3 ranks (one thread a worker) or on its own with
-// `threads` threads; the second campaign's text is written beside c.toml first.
+// `run c.toml second.toml` (or, with second_first, `run second.toml c.toml`), under mpirun with 3
+// ranks (one thread a worker) or on its own with `threads` threads; the second campaign's text is
+// written beside c.toml first.
 std::vector<std::string> twoCampaigns(const fs::path& dir, const std::string& second,
                                       const std::string& text, bool mpi, const char* threads,
-                                      const std::vector<std::string>& extra = {}) {
+                                      const std::vector<std::string>& extra = {},
+                                      bool second_first = false) {
     std::ofstream(dir / second) << text;
     std::vector<std::string> args;
     if (mpi) args = {JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "3"};
-    args.insert(args.end(), {JAMSWEEP_BINARY, "run", (dir / "c.toml").string(),
-                             (dir / second).string(), "--threads", mpi ? "1" : threads});
+    std::string first_file = (dir / "c.toml").string(), second_file = (dir / second).string();
+    if (second_first) std::swap(first_file, second_file);
+    args.insert(args.end(), {JAMSWEEP_BINARY, "run", first_file, second_file, "--threads",
+                             mpi ? "1" : threads});
     if (mpi) args.push_back("--mpi");
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
@@ -299,16 +305,20 @@ TEST(MpiFarm, SeveralDatabasesRunInOneJobEachTaskRecordedInItsOwn) {
                              test::taskResults(plain / "other.sqlite"), 4);
 }
 
-// A worker lost while two databases run: each database gets its own tasks of that worker back as
-// pending (the wire ids map back to the right one), nothing is left running in either, and a rerun
-// without MPI finishes both bit for bit as runs that were never interrupted.
-TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesEachItsTasksBack) {
+// A worker lost while two databases run: the database whose task it held gets it back as pending
+// (the wire id maps back to that database, not to the other's task of the same id), nothing is left
+// running in either, and a rerun without MPI finishes both bit for bit as runs never interrupted.
+// The second campaign is named first, so its tasks are the ones handed out first, and the worker is
+// stopped at the first checkpoint of that campaign's: both workers then hold faults-b tasks, whose
+// ids 1, 2, ... mpi-faults's tasks also have.
+TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesItsTasksBackToTheirOwn) {
     const std::string second_text = renamed(kFaults, "mpi-faults", "faults-b", "[3, 4]");
     ASSERT_NE(second_text.find("seeds = [3, 4]"), std::string::npos);
     auto command = [&](const fs::path& dir, bool mpi) {
         return twoCampaigns(dir, "b.toml", second_text, mpi, "2",
                             mpi ? std::vector<std::string>{"--heartbeat-timeout", "3"}
-                                : std::vector<std::string>{});
+                                : std::vector<std::string>{},
+                            true);
     };
     const fs::path plain = makeCampaign("silent-two-plain", kFaults);
     ASSERT_EQ(waitExit(test::spawnProcess(command(plain, false), plain / "log.txt")), 0)
@@ -317,7 +327,7 @@ TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesEachItsTasksBack) {
     const pid_t job = test::spawnProcess(command(dir, true), dir / "log.txt");
     const pid_t worker = workerPid(dir / "log.txt", 2);
     ASSERT_GT(worker, 0) << slurp(dir / "log.txt");
-    ASSERT_TRUE(waitForFirstCheckpoint(dir, job));
+    ASSERT_TRUE(waitForFirstCheckpoint(dir, job, "faults-b"));
     ASSERT_EQ(kill(worker, SIGSTOP), 0);
     const int code = waitExit(job);
     kill(worker, SIGKILL);
@@ -327,7 +337,7 @@ TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesEachItsTasksBack) {
     const fs::path a = dir / "mpi-faults.sqlite", b = dir / "faults-b.sqlite";
     EXPECT_EQ(count(a, "status = 'running'"), 0) << log;
     EXPECT_EQ(count(b, "status = 'running'"), 0) << log;
-    EXPECT_GE(count(a, "status = 'pending'") + count(b, "status = 'pending'"), 1) << log;
+    EXPECT_GE(count(b, "status = 'pending'"), 1) << log;
     ASSERT_EQ(waitExit(test::spawnProcess(command(dir, false), dir / "log.txt")), 0)
         << slurp(dir / "log.txt");
     test::expectBitwiseEqual(test::taskResults(a), test::taskResults(plain / "mpi-faults.sqlite"),
