@@ -74,11 +74,14 @@ endif()
 # installs it.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
-    # The arithmetic of bench/ensemble_shift.py and bench/finite_size.py against closed forms.
+    # The arithmetic of the result-check scripts in bench/ against closed forms.
     add_test(NAME bench.EnsembleShift
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/ensemble_shift_test.py)
     add_test(NAME bench.FiniteSize
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/finite_size_test.py)
+    add_test(NAME bench.InversionLeaveOneOut
+        COMMAND ${Python3_EXECUTABLE}
+                ${PROJECT_SOURCE_DIR}/tests/bench/inversion_leave_one_out_test.py)
     add_test(NAME engine.LammpsAgreement
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/lammps/compare.py
                 --jamsweep $<TARGET_FILE:jamsweep> --n 500 --seeds 1,2,3)
