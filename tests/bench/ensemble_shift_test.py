@@ -1,17 +1,15 @@
 #!/usr/bin/env python3
 """Tests of bench/ensemble_shift.py's arithmetic against closed forms."""
-import importlib.util
 import math
 import os
 import random
 import sys
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SPEC = importlib.util.spec_from_file_location(
-    "ensemble_shift", os.path.join(HERE, "..", "..", "bench", "ensemble_shift.py"))
-es = importlib.util.module_from_spec(SPEC)
-SPEC.loader.exec_module(es)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_module import load  # noqa: E402
+
+es = load("ensemble_shift")
 
 
 class EnsembleShift(unittest.TestCase):

@@ -1,16 +1,14 @@
 #!/usr/bin/env python3
 """Tests of bench/finite_size.py's combination of seeds and its local exponents."""
-import importlib.util
 import math
 import os
 import sys
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SPEC = importlib.util.spec_from_file_location(
-    "finite_size", os.path.join(HERE, "..", "..", "bench", "finite_size.py"))
-fs = importlib.util.module_from_spec(SPEC)
-SPEC.loader.exec_module(fs)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_module import load  # noqa: E402
+
+fs = load("finite_size")
 
 
 def run(sigma, pi, err=0.01):

@@ -1,16 +1,14 @@
 #!/usr/bin/env python3
 """Tests of bench/inversion_leave_one_out.py's inversion against closed forms."""
-import importlib.util
 import math
 import os
 import sys
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SPEC = importlib.util.spec_from_file_location(
-    "inversion_leave_one_out", os.path.join(HERE, "..", "..", "bench", "inversion_leave_one_out.py"))
-loo = importlib.util.module_from_spec(SPEC)
-SPEC.loader.exec_module(loo)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_module import load  # noqa: E402
+
+loo = load("inversion_leave_one_out")
 
 
 class InversionLeaveOneOut(unittest.TestCase):
