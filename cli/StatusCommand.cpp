@@ -168,7 +168,16 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
     }
     const std::vector<ProcessEntry> processes = listProcesses(store);
     if (processes.empty()) {
-        std::printf("%s: no process has run it\n", db.c_str());
+        // Finished tasks without a process: run before the database recorded processes (an older
+        // build), or copied in from another database.
+        const std::int64_t done =
+            store.database().queryInt("SELECT count(*) FROM tasks WHERE status = 'done'");
+        if (done == 0)
+            std::printf("%s: no process has run it\n", db.c_str());
+        else
+            std::printf("%s: no process recorded (its %lld finished tasks were run before it "
+                        "recorded processes)\n",
+                        db.c_str(), static_cast<long long>(done));
         return;
     }
     std::vector<std::string> hosts;

@@ -409,6 +409,19 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     EXPECT_EQ(bad.exit_code, 4) << bad.out;
     EXPECT_EQ(lines(bad.out), 1) << bad.out;
     EXPECT_NE(bad.out.find("missing.sqlite"), std::string::npos) << bad.out;
+    // Finished tasks but no process recorded (run by a build before schema 3 kept them, or
+    // copied in): said so, not "no process has run it".
+    std::filesystem::copy_file(d / "a.sqlite", d / "c.sqlite");
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        store.database().exec("DELETE FROM processes");
+    }
+    const Outcome unrecorded = sh("status " + (d / "c.sqlite").string());
+    ASSERT_EQ(unrecorded.exit_code, 0) << unrecorded.out;
+    EXPECT_NE(unrecorded.out.find("c.sqlite: no process recorded (its 4 finished tasks were run "
+                                  "before it recorded processes)"),
+              std::string::npos)
+        << unrecorded.out;
 }
 
 // A resumed task continues from its checkpoint, so the work left is its cost less what the
