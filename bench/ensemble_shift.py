@@ -140,6 +140,21 @@ def barostat_strain(path):
     return 0.5
 
 
+def block_k(pi, strain, equilibrate, block_strain):
+    """K = ln<Pi> - <ln Pi> over the production samples (strain >= equilibrate), Pi averaged over
+    whole blocks of about block_strain first (at least one sample); with the block's strain.
+    None with fewer than 200 production samples."""
+    prod = [p for p, s_ in zip(pi, strain) if s_ >= equilibrate]
+    if len(prod) < 200:
+        return None
+    spacing = (strain[-1] - strain[0]) / (len(strain) - 1)
+    per = max(1, int(round(block_strain / spacing)))
+    blocks = [sum(prod[i:i + per]) / per for i in range(0, len(prod) - per + 1, per)]
+    blocks = [b for b in blocks if b > 0]
+    k = math.log(sum(blocks) / len(blocks)) - sum(math.log(b) for b in blocks) / len(blocks)
+    return k, per * spacing
+
+
 def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
     """K / L' (1 - L''/L'^2), to second order, from the constant-volume run files at this Gamma."""
     lines = []
@@ -159,18 +174,13 @@ def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
             with tempfile.TemporaryDirectory() as work:
                 pi = read_series(path, "pi", work)
                 strain = read_series(path, "strain", work)
-            prod = [(p, s) for p, s in zip(pi, strain) if s >= equilibrate]
-            if len(prod) < 200:
+            measured = block_k(pi, strain, equilibrate, block_strain)
+            if measured is None:
                 continue
-            per = max(1, int(round(block_strain / max(prod[1][1] - prod[0][1], 1e-300))))
-            blocks = [sum(p for p, _ in prod[i:i + per]) / per
-                      for i in range(0, len(prod) - per + 1, per)]
-            blocks = [b for b in blocks if b > 0]
-            k = math.log(sum(blocks) / len(blocks)) - sum(math.log(b) for b in blocks) / len(blocks)
+            k, block = measured
             lines.append("%19s CV side, nu %.3f seed %d (%s): K = %.3f over blocks of "
                          "strain %.2g, shift %.2e" % (
-                             "", nu, seed, os.path.basename(db), k,
-                             per * (prod[1][1] - prod[0][1]),
+                             "", nu, seed, os.path.basename(db), k, block,
                              k / slope * (1 - curvature / slope ** 2)))
     return lines
 

@@ -34,6 +34,22 @@ class EnsembleShift(unittest.TestCase):
         self.assertAlmostEqual(es.shift(samples, 0.64, slope, curv), -x, delta=1e-12)
         self.assertGreater(es.shift(samples, 0.64, slope, curv), 0.0)
 
+    def test_k_of_blocks_skips_the_equilibration_and_averages_whole_blocks(self):
+        # Samples every 0.01 strain; equilibration to strain 1 is a wild 1000, then Pi alternates
+        # between 1 and e in runs of 10 samples (0.1 strain).
+        strain = [0.01 * (i + 1) for i in range(1100)]
+        pi = [1000.0 if s < 1.0 else (1.0 if ((i - 99) // 10) % 2 == 0 else math.e)
+              for i, s in enumerate(strain)]
+        # Blocks of one run (0.1 strain): K = ln((1 + e)/2) - 1/2, the two levels.
+        k, block = es.block_k(pi, strain, 1.0, 0.1)
+        self.assertAlmostEqual(block, 0.1, delta=1e-9)
+        self.assertAlmostEqual(k, math.log((1 + math.e) / 2) - 0.5, delta=1e-12)
+        # Blocks of two runs average the levels away: K = 0.
+        k, _ = es.block_k(pi, strain, 1.0, 0.2)
+        self.assertAlmostEqual(k, 0.0, delta=1e-12)
+        # Too few production samples: no estimate.
+        self.assertIsNone(es.block_k(pi[:250], strain[:250], 1.0, 0.1))
+
     def test_no_fluctuation_no_shift(self):
         self.assertAlmostEqual(es.shift([0.64] * 10, 0.64, 800.0, 1e4), 0.0, delta=1e-15)
 
