@@ -26,6 +26,7 @@ not at the constant-pressure run's nu, so this is an estimate at a neighbouring 
 
   bench/ensemble_shift.py --flow docs/results/linear-flow-curves.csv \\
       --direct docs/results/linear-direct.csv campaigns/constant-pressure.sqlite
+  bench/ensemble_shift.py --k-by-n campaigns/finite-size*.sqlite campaigns/paper-linear*.sqlite
 
 Needs each run's HDF5 run file beside its database (<db stem>.runs/), and h5dump. Runs whose file
 is gone are listed and skipped. Exit status 2 on bad arguments, 1 when no run file is found.
@@ -185,14 +186,69 @@ def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
     return lines
 
 
+def k_table(databases, block_strain):
+    """K = ln<Pi> - <ln Pi> of every constant-volume run file in the databases, averaged per
+    (nu, Gamma, N), and, where two N share a point, their ratio: the fluctuation asymmetry that
+    makes the ensembles differ, and how it goes with the box. For a finite-size effect it falls
+    about as 1/N."""
+    groups = {}
+    for db in databases:
+        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
+        rows = con.execute("SELECT nu, gamma, n, equilibrate_strain, run_file FROM tasks WHERE "
+                           "ensemble = 'constant-volume' AND status = 'done'").fetchall()
+        con.close()
+        runs_dir = os.path.splitext(db)[0] + ".runs"
+        for nu, gamma, n, equilibrate, run_file in rows:
+            path = os.path.join(runs_dir, run_file)
+            if not os.path.isfile(path):
+                continue
+            with tempfile.TemporaryDirectory() as work:
+                measured = block_k(read_series(path, "pi", work), read_series(path, "strain", work),
+                                   equilibrate, block_strain)
+            if measured is not None:
+                groups.setdefault((round(nu, 6), gamma, n), []).append(measured[0])
+    print("K = ln<Pi> - <ln Pi> of the constant-volume run files, Pi over blocks of strain %g" %
+          block_strain)
+    print("%7s %9s %6s %5s %16s" % ("nu", "Gamma", "N", "runs", "K"))
+    points = sorted(groups)
+    for key in points:
+        ks = groups[key]
+        mean = sum(ks) / len(ks)
+        se = (math.sqrt(sum((k - mean) ** 2 for k in ks) / (len(ks) - 1) / len(ks))
+              if len(ks) > 1 else float("nan"))
+        print("%7.4g %9.3g %6d %5d %8.4f +- %.4f" % (key[0], key[1], key[2], len(ks), mean, se))
+    print("ratios of K between particle numbers at the same point (1/N would give N2/N1):")
+    for nu, gamma, n in points:
+        for nu2, gamma2, n2 in points:
+            if (nu2, gamma2) == (nu, gamma) and n2 > n:
+                a = sum(groups[(nu, gamma, n)]) / len(groups[(nu, gamma, n)])
+                b = sum(groups[(nu2, gamma2, n2)]) / len(groups[(nu2, gamma2, n2)])
+                print("  nu %.4g Gamma %.3g: K(N=%d)/K(N=%d) = %.2f (N ratio %.2f)" % (
+                    nu, gamma, n, n2, a / b, n2 / n))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--flow", required=True, help="constant-volume flow curves CSV (report)")
-    ap.add_argument("--direct", required=True, help="direct-vs-inversion CSV (report)")
+    ap.add_argument("--flow", help="constant-volume flow curves CSV (report)")
+    ap.add_argument("--direct", help="direct-vs-inversion CSV (report)")
     ap.add_argument("--cv", nargs="*", default=[], metavar="DB",
                     help="constant-volume databases whose run files give the other estimate")
-    ap.add_argument("databases", nargs="+", help="constant-pressure campaign databases")
+    ap.add_argument("--k-by-n", nargs="*", default=None, metavar="DB",
+                    help="instead: K of every constant-volume run file in these databases, per "
+                    "(nu, Gamma, N), and its ratio between N")
+    ap.add_argument("--block-strain", type=float, default=0.001,
+                    help="with --k-by-n: the block length in strain (default 0.001)")
+    ap.add_argument("databases", nargs="*", help="constant-pressure campaign databases")
     args = ap.parse_args()
+    if args.k_by_n is not None:
+        if missing(args.k_by_n, "ensemble_shift.py") or not args.k_by_n:
+            return 2
+        k_table(args.k_by_n, args.block_strain)
+        return 0
+    if not args.databases:
+        ap.error("give constant-pressure databases (or --k-by-n DB...)")
+    if not args.flow or not args.direct:
+        ap.error("--flow and --direct are needed with constant-pressure databases")
     if missing([args.flow, args.direct] + args.databases + args.cv, "ensemble_shift.py"):
         return 2
 
