@@ -35,7 +35,7 @@ MonotoneInterpolant::MonotoneInterpolant(std::vector<double> x, std::vector<doub
     // End slopes: the three-point one-sided formula, limited to keep the shape (Moler's pchip,
     // Numerical Computing with MATLAB, sec. 3.6). The end secant alone, used before, misses the
     // curvature of a steep convex ln Pi(nu) on its last interval: on ln Pi = -3 ln(0.645 - nu)
-    // with nodes 0.005 apart it put nu* up to 2.9e-4 off there, this 1.5e-4
+    // with nodes 0.005 apart it put nu* up to 2.9e-4 off there, this 1.46e-4
     // (bench/inversion_leave_one_out.py).
     m_d.assign(n, 0.0);
     if (n == 2) {

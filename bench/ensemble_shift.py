@@ -152,6 +152,8 @@ def block_k(pi, strain, equilibrate, block_strain):
     per = max(1, int(round(block_strain / spacing)))
     blocks = [sum(prod[i:i + per]) / per for i in range(0, len(prod) - per + 1, per)]
     blocks = [b for b in blocks if b > 0]
+    if len(blocks) < 2:
+        return None  # blocks longer than the run, or no positive Pi
     k = math.log(sum(blocks) / len(blocks)) - sum(math.log(b) for b in blocks) / len(blocks)
     return k, per * spacing
 
@@ -161,11 +163,9 @@ def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
     lines = []
     block_strain = tau_gamma / (slope * nu_cp)
     for db in databases:
-        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
-        rows = con.execute("SELECT nu, seed, equilibrate_strain, run_file, gamma FROM tasks WHERE "
-                           "ensemble = 'constant-volume' AND status = 'done' "
-                           "ORDER BY nu, seed").fetchall()
-        con.close()
+        rows = done_tasks(db, "SELECT nu, seed, equilibrate_strain, run_file, gamma FROM tasks "
+                          "WHERE ensemble = 'constant-volume' AND status = 'done' "
+                          "ORDER BY nu, seed")
         rows = [r[:4] for r in rows if abs(math.log(r[4] / gamma)) < 1e-6]
         runs_dir = os.path.splitext(db)[0] + ".runs"
         for nu, seed, equilibrate, run_file in rows:
@@ -192,39 +192,64 @@ def k_table(databases, block_strain):
     makes the ensembles differ, and how it goes with the box. For a finite-size effect it falls
     about as 1/N."""
     groups = {}
+    skipped = 0
     for db in databases:
-        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
-        rows = con.execute("SELECT nu, gamma, n, equilibrate_strain, run_file FROM tasks WHERE "
-                           "ensemble = 'constant-volume' AND status = 'done'").fetchall()
-        con.close()
+        rows = done_tasks(db, "SELECT nu, gamma, n, equilibrate_strain, run_file FROM tasks WHERE "
+                          "ensemble = 'constant-volume' AND status = 'done'")
         runs_dir = os.path.splitext(db)[0] + ".runs"
         for nu, gamma, n, equilibrate, run_file in rows:
             path = os.path.join(runs_dir, run_file)
             if not os.path.isfile(path):
+                skipped += 1
                 continue
             with tempfile.TemporaryDirectory() as work:
                 measured = block_k(read_series(path, "pi", work), read_series(path, "strain", work),
                                    equilibrate, block_strain)
             if measured is not None:
                 groups.setdefault((round(nu, 6), gamma, n), []).append(measured[0])
-    print("K = ln<Pi> - <ln Pi> of the constant-volume run files, Pi over blocks of strain %g" %
-          block_strain)
+    if not groups:
+        print("ensemble_shift.py: no constant-volume run file found (%d finished runs have none)" %
+              skipped, file=sys.stderr)
+        return False
+    print("K = ln<Pi> - <ln Pi> of the constant-volume run files, Pi over blocks of strain %g "
+          "(%d finished runs without a run file skipped)" % (block_strain, skipped))
     print("%7s %9s %6s %5s %16s" % ("nu", "Gamma", "N", "runs", "K"))
     points = sorted(groups)
-    for key in points:
-        ks = groups[key]
+
+    def mean_se(ks):
         mean = sum(ks) / len(ks)
         se = (math.sqrt(sum((k - mean) ** 2 for k in ks) / (len(ks) - 1) / len(ks))
               if len(ks) > 1 else float("nan"))
-        print("%7.4g %9.3g %6d %5d %8.4f +- %.4f" % (key[0], key[1], key[2], len(ks), mean, se))
-    print("ratios of K between particle numbers at the same point (1/N would give N2/N1):")
+        return mean, se
+
+    for key in points:
+        mean, se = mean_se(groups[key])
+        print("%7.4g %9.3g %6d %5d %8.4f +- %.4f" % (key[0], key[1], key[2], len(groups[key]),
+                                                     mean, se))
+    print("ratios of K between particle numbers at the same point, with the error from the seeds'"
+          " scatter (nan where a side has one run); 1/N would give N2/N1:")
     for nu, gamma, n in points:
         for nu2, gamma2, n2 in points:
             if (nu2, gamma2) == (nu, gamma) and n2 > n:
-                a = sum(groups[(nu, gamma, n)]) / len(groups[(nu, gamma, n)])
-                b = sum(groups[(nu2, gamma2, n2)]) / len(groups[(nu2, gamma2, n2)])
-                print("  nu %.4g Gamma %.3g: K(N=%d)/K(N=%d) = %.2f (N ratio %.2f)" % (
-                    nu, gamma, n, n2, a / b, n2 / n))
+                a, ea = mean_se(groups[(nu, gamma, n)])
+                b, eb = mean_se(groups[(nu2, gamma2, n2)])
+                ratio = a / b
+                print("  nu %.4g Gamma %.3g: K(N=%d)/K(N=%d) = %.2f +- %.2f (N ratio %.2f)" % (
+                    nu, gamma, n, n2, ratio, ratio * math.hypot(ea / a, eb / b), n2 / n))
+    return True
+
+
+def done_tasks(db, query):
+    """The rows of a read-only query on a campaign database; a project-style error if it is not
+    one."""
+    try:
+        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
+        try:
+            return con.execute(query).fetchall()
+        finally:
+            con.close()
+    except sqlite3.Error as e:
+        raise SystemExit("ensemble_shift.py: %s: not a jamsweep database (%s)" % (db, e))
 
 
 def main():
@@ -241,10 +266,13 @@ def main():
     ap.add_argument("databases", nargs="*", help="constant-pressure campaign databases")
     args = ap.parse_args()
     if args.k_by_n is not None:
-        if missing(args.k_by_n, "ensemble_shift.py") or not args.k_by_n:
+        if not args.k_by_n:
+            ap.error("--k-by-n needs constant-volume databases")
+        if args.databases or args.flow or args.direct or args.cv:
+            ap.error("--k-by-n takes its own databases, and no --flow, --direct, --cv or others")
+        if missing(args.k_by_n, "ensemble_shift.py"):
             return 2
-        k_table(args.k_by_n, args.block_strain)
-        return 0
+        return 0 if k_table(args.k_by_n, args.block_strain) else 1
     if not args.databases:
         ap.error("give constant-pressure databases (or --k-by-n DB...)")
     if not args.flow or not args.direct:
@@ -268,11 +296,9 @@ def main():
         "Pi*", "Gamma", "nu", "std nu", "L'", "L''", "CP side", "secants, L''=0",
         "observed"))
     for db in args.databases:
-        con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
-        rows = con.execute("SELECT pi_target, gamma, equilibrate_strain, run_file FROM tasks "
-                           "WHERE ensemble = 'constant-pressure' AND status = 'done' "
-                           "ORDER BY pi_target, gamma").fetchall()
-        con.close()
+        rows = done_tasks(db, "SELECT pi_target, gamma, equilibrate_strain, run_file FROM tasks "
+                          "WHERE ensemble = 'constant-pressure' AND status = 'done' "
+                          "ORDER BY pi_target, gamma")
         runs_dir = os.path.splitext(db)[0] + ".runs"
         for pi_target, gamma, equilibrate, run_file in rows:
             path = os.path.join(runs_dir, run_file)

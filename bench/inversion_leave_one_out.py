@@ -106,7 +106,7 @@ def main():
                     moves.append("%.3f: %+.1e" % (x[k], v - full))
             print("  Pi* %-8.3g Gamma %-9.3g nu* %.5f (invert %s), direct - inverted %+.1e; "
                   "bracket %.3f..%.3f of %.3f..%.3f; without %s" % (
-                      pi_target, gamma, full, r["inverted_nu"][:7],
+                      pi_target, gamma, full, "%.5f" % float(r["inverted_nu"]),
                       float(r["nu"]) - full, max(v for v in x if v <= full),
                       min(v for v in x if v >= full), x[0], x[-1],
                       ", ".join(moves) if moves else "(no inner node to leave out)"))
@@ -119,19 +119,28 @@ def main():
 
     y = [curve(v) for v in x]
     worst_actual = worst_half = 0.0
-    rows = []
-    for k in range(1, 80):
-        true = 0.60 + 0.04 * k / 80.0
+    last = []
+    for k in range(1, 400):
+        true = 0.60 + 0.04 * k / 400.0
         got = invert(x, y, curve(true))
         actual = abs(got - true)
         half = 0.5 * abs(got - linear_inverse(x, y, curve(true)))
         worst_actual, worst_half = max(worst_actual, actual), max(worst_half, half)
         if true >= 0.635:
-            rows.append((true, actual, half))
-    print("  largest |cubic - truth| %.1e, largest reported interpolation term %.1e" % (
+            last.append((true, actual, half))
+    print("  largest |cubic - truth| %.2e, largest reported interpolation term %.2e" % (
         worst_actual, worst_half))
-    print("  on the last interval (0.635..0.640, where the end slope acts): |cubic - truth| up to %.1e,"
-          " reported term up to %.1e" % (max(r[1] for r in rows), max(r[2] for r in rows)))
+    short = [r for r in last if r[1] > r[2]]
+    print("  on the last interval (0.635..0.640, where the end slope acts): |cubic - truth| up to"
+          " %.2e, reported term up to %.2e; the error exceeds the term at %d of %d targets"
+          " (from nu = %s), by up to %.2f times" % (
+              max(r[1] for r in last), max(r[2] for r in last), len(short), len(last),
+              "%.4f" % short[0][0] if short else "-",
+              max((r[1] / r[2] for r in short), default=1.0)))
+    at = 0.63916
+    got = invert(x, y, curve(at))
+    print("  at nu = %.5f (the Gamma = 1e-5 direct point's nu*): |cubic - truth| %.2e, term %.2e"
+          % (at, abs(got - at), 0.5 * abs(got - linear_inverse(x, y, curve(at)))))
     return 0
 
 

@@ -175,9 +175,9 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
         if (done == 0)
             std::printf("%s: no process has run it\n", db.c_str());
         else
-            std::printf("%s: no process recorded (its %lld finished tasks were run before it "
-                        "recorded processes)\n",
-                        db.c_str(), static_cast<long long>(done));
+            std::printf("%s: no process recorded (its %lld finished task%s ran before it "
+                        "recorded processes, or came from another database)\n",
+                        db.c_str(), static_cast<long long>(done), done == 1 ? "" : "s");
         return;
     }
     std::vector<std::string> hosts;

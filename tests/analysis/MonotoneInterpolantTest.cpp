@@ -73,10 +73,11 @@ TEST(MonotoneInterpolant, RefusesUnsortedOrTooFewPoints) {
 TEST(MonotoneInterpolant, KnotSlopesAreTheHarmonicMeansInsideAndThreePointAtTheEnds) {
     const MonotoneInterpolant f({0.0, 1.0, 3.0}, {0.0, 1.0, 5.0});
     EXPECT_NEAR(f.derivative(1.0), 9.0 / 7.0, 1e-12);
-    // y = x^2 on uneven knots: the end formula gives 2 x at both ends exactly.
-    const MonotoneInterpolant q({0.0, 0.5, 1.5, 2.0}, {0.0, 0.25, 2.25, 4.0});
-    EXPECT_NEAR(q.derivative(0.0), 0.0, 1e-12);
-    EXPECT_NEAR(q.derivative(2.0), 4.0, 1e-12);
+    // y = (x + 1)^2 on uneven knots: the end formula gives 2 (x + 1) at both ends exactly (2 and
+    // 6; with h0 and h1 swapped it would give 1.5 and 6.5).
+    const MonotoneInterpolant q({0.0, 0.5, 1.5, 2.0}, {1.0, 2.25, 6.25, 9.0});
+    EXPECT_NEAR(q.derivative(0.0), 2.0, 1e-12);
+    EXPECT_NEAR(q.derivative(2.0), 6.0, 1e-12);
     // The formula's sign against the end secant's: flat (secants 0.1 then 4.9).
     EXPECT_EQ(MonotoneInterpolant({0.0, 1.0, 2.0}, {0.0, 0.1, 5.0}).derivative(0.0), 0.0);
     // Data that turn (secants 1 then -11): at most 3 times the end secant.
@@ -89,7 +90,7 @@ TEST(MonotoneInterpolant, KnotSlopesAreTheHarmonicMeansInsideAndThreePointAtTheE
 // On a steep convex curve like ln Pi(nu) near jamming at a slow rate, the last interval is where
 // the end slope matters: ln Pi = -3 ln(0.645 - nu) on knots 0.005 apart. With the end secant
 // there, the inverse was 2.9e-4 off on [0.635, 0.640] (bench/inversion_leave_one_out.py's test
-// curve); the three-point slope halves that (1.5e-4), and the cubic stays monotone.
+// curve); the three-point slope halves that (1.46e-4), and the cubic stays monotone.
 TEST(MonotoneInterpolant, TheLastIntervalOfASteepConvexCurveIsFollowed) {
     auto curve = [](double nu) { return -3.0 * std::log((0.645 - nu) / 0.01); };
     std::vector<double> x, y;

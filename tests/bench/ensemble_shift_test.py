@@ -64,9 +64,9 @@ class EnsembleShift(unittest.TestCase):
         self.assertAlmostEqual(hd[1], 9.0 / 7.0, delta=1e-12)
         # End slopes: the limited three-point formula, exact on a quadratic (as in the C++).
         qx = [0.0, 0.5, 1.5, 2.0]
-        _, qd = es.monotone_cubic(qx, [v * v for v in qx])
-        self.assertAlmostEqual(qd[0], 0.0, delta=1e-12)
-        self.assertAlmostEqual(qd[-1], 4.0, delta=1e-12)
+        _, qd = es.monotone_cubic(qx, [(v + 1) ** 2 for v in qx])
+        self.assertAlmostEqual(qd[0], 2.0, delta=1e-12)
+        self.assertAlmostEqual(qd[-1], 6.0, delta=1e-12)
         self.assertEqual(es.end_slope(1.0, 1.0, 0.1, 4.9), 0.0)  # wrong sign: flat
         self.assertEqual(es.end_slope(1.0, 1.0, 1.0, -11.0), 3.0)  # a turn: at most 3 d0
         # Interior: the weighted harmonic mean lies between the neighbouring secants.

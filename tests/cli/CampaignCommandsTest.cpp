@@ -418,8 +418,8 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     }
     const Outcome unrecorded = sh("status " + (d / "c.sqlite").string());
     ASSERT_EQ(unrecorded.exit_code, 0) << unrecorded.out;
-    EXPECT_NE(unrecorded.out.find("c.sqlite: no process recorded (its 4 finished tasks were run "
-                                  "before it recorded processes)"),
+    EXPECT_NE(unrecorded.out.find("c.sqlite: no process recorded (its 4 finished tasks ran before "
+                                  "it recorded processes, or came from another database)"),
               std::string::npos)
         << unrecorded.out;
 }
