@@ -240,8 +240,8 @@ def k_table(databases, block_strain):
 
 
 def done_tasks(db, query):
-    """The rows of a read-only query on a campaign database; a project-style error if it is not
-    one."""
+    """The rows of a read-only query on a campaign database; a one-line error and exit status 2
+    if it is not one."""
     try:
         con = sqlite3.connect("file:%s?mode=ro" % os.path.abspath(db), uri=True)
         try:
@@ -249,7 +249,8 @@ def done_tasks(db, query):
         finally:
             con.close()
     except sqlite3.Error as e:
-        raise SystemExit("ensemble_shift.py: %s: not a jamsweep database (%s)" % (db, e))
+        print("ensemble_shift.py: %s: not a jamsweep database (%s)" % (db, e), file=sys.stderr)
+        raise SystemExit(2)  # bad input, as a missing file
 
 
 def main():

@@ -50,6 +50,20 @@ class EnsembleShift(unittest.TestCase):
         # Too few production samples: no estimate.
         self.assertIsNone(es.block_k(pi[:250], strain[:250], 1.0, 0.1))
 
+    def test_a_file_that_is_not_a_database_is_bad_input(self):
+        import contextlib
+        import io
+        import tempfile
+        with tempfile.NamedTemporaryFile("w", suffix=".sqlite") as f:
+            f.write("not sqlite\n" * 100)
+            f.flush()
+            err = io.StringIO()
+            with self.assertRaises(SystemExit) as done, contextlib.redirect_stderr(err):
+                es.done_tasks(f.name, "SELECT nu FROM tasks")
+            self.assertEqual(done.exception.code, 2)
+            self.assertIn("not a jamsweep database", err.getvalue())
+            self.assertEqual(err.getvalue().count("\n"), 1)
+
     def test_no_fluctuation_no_shift(self):
         self.assertAlmostEqual(es.shift([0.64] * 10, 0.64, 800.0, 1e4), 0.0, delta=1e-15)
 
