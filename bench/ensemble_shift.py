@@ -32,6 +32,7 @@ Needs each run's HDF5 run file beside its database (<db stem>.runs/), and h5dump
 is gone are listed and skipped. Exit status 2 on bad arguments, 1 when no run file is found.
 """
 import argparse
+import bisect
 import csv
 import math
 import os
@@ -98,10 +99,10 @@ def shift(samples, mean, slope, curvature):
     return -2 * target / (slope + math.sqrt(disc))
 
 
-def read_series(path, name, workdir):
-    out = os.path.join(workdir, name + ".txt")
-    subprocess.run(["h5dump", "-d", "/observables/%s/value" % name, "-y", "-w", "0", "-m", "%.17g",
-                    "-o", out, path], check=True, stdout=subprocess.DEVNULL)
+def read_series(path, name, workdir, dataset="value"):
+    out = os.path.join(workdir, name + "." + dataset + ".txt")
+    subprocess.run(["h5dump", "-d", "/observables/%s/%s" % (name, dataset), "-y", "-w", "0", "-m",
+                    "%.17g", "-o", out, path], check=True, stdout=subprocess.DEVNULL)
     values = []
     with open(out) as f:
         for line in f:
@@ -110,6 +111,23 @@ def read_series(path, name, workdir):
                 values.append(float(line))
     os.remove(out)
     return values
+
+
+def production_start(steps, strain, equilibrate):
+    """The index of the first production sample, as the engine counts them: the samples after step
+    ceil(equilibrate / (Gamma dt) - 1e-9) (engine/SimulationConfig.cpp). The sample at that step,
+    at strain equilibrate itself, is the equilibration's last and is not in the run's means."""
+    gamma_dt = strain[-1] / steps[-1]  # the engine's strain is Gamma dt times the step, exactly
+    equilibration_steps = math.ceil(equilibrate / gamma_dt - 1e-9)
+    return bisect.bisect_right(steps, equilibration_steps)
+
+
+def production_series(path, name, equilibrate, workdir):
+    """(values, strains) of the run file's production samples of one observable."""
+    values = read_series(path, name, workdir)
+    strain = read_series(path, "strain", workdir)
+    start = production_start(read_series(path, "strain", workdir, "step"), strain, equilibrate)
+    return values[start:], strain[start:]
 
 
 def read_flow_curves(path):
@@ -141,11 +159,10 @@ def barostat_strain(path):
     return 0.5
 
 
-def block_k(pi, strain, equilibrate, block_strain):
-    """K = ln<Pi> - <ln Pi> over the production samples (strain >= equilibrate), Pi averaged over
+def block_k(prod, strain, block_strain):
+    """K = ln<Pi> - <ln Pi> over production samples (equally spaced in strain), Pi averaged over
     whole blocks of about block_strain first (at least one sample); with the block's strain.
-    None with fewer than 200 production samples."""
-    prod = [p for p, s_ in zip(pi, strain) if s_ >= equilibrate]
+    None with fewer than 200 samples."""
     if len(prod) < 200:
         return None
     spacing = (strain[-1] - strain[0]) / (len(strain) - 1)
@@ -173,9 +190,8 @@ def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
             if not os.path.isfile(path):
                 continue
             with tempfile.TemporaryDirectory() as work:
-                pi = read_series(path, "pi", work)
-                strain = read_series(path, "strain", work)
-            measured = block_k(pi, strain, equilibrate, block_strain)
+                pi, strain = production_series(path, "pi", equilibrate, work)
+            measured = block_k(pi, strain, block_strain)
             if measured is None:
                 continue
             k, block = measured
@@ -186,11 +202,9 @@ def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
     return lines
 
 
-def k_table(databases, block_strain):
-    """K = ln<Pi> - <ln Pi> of every constant-volume run file in the databases, averaged per
-    (nu, Gamma, N), and, where two N share a point, their ratio: the fluctuation asymmetry that
-    makes the ensembles differ, and how it goes with the box. For a finite-size effect it falls
-    about as 1/N."""
+def k_groups(databases, block_strain):
+    """({(nu, Gamma, N): [K of each run]}, the number of finished runs without a run file), over
+    the constant-volume runs of the databases."""
     groups = {}
     skipped = 0
     for db in databases:
@@ -203,10 +217,18 @@ def k_table(databases, block_strain):
                 skipped += 1
                 continue
             with tempfile.TemporaryDirectory() as work:
-                measured = block_k(read_series(path, "pi", work), read_series(path, "strain", work),
-                                   equilibrate, block_strain)
+                measured = block_k(*production_series(path, "pi", equilibrate, work), block_strain)
             if measured is not None:
                 groups.setdefault((round(nu, 6), gamma, n), []).append(measured[0])
+    return groups, skipped
+
+
+def k_table(databases, block_strain):
+    """K = ln<Pi> - <ln Pi> of every constant-volume run file in the databases, averaged per
+    (nu, Gamma, N), and, where two N share a point, their ratio: the fluctuation asymmetry that
+    makes the ensembles differ, and how it goes with the box. For a finite-size effect it falls
+    about as 1/N. False (and a line on stderr) if no run file is found."""
+    groups, skipped = k_groups(databases, block_strain)
     if not groups:
         print("ensemble_shift.py: no constant-volume run file found (%d finished runs have none)" %
               skipped, file=sys.stderr)
@@ -307,9 +329,7 @@ def main():
                 print("%9.3g %9.3g  (run file %s gone: skipped)" % (pi_target, gamma, run_file))
                 continue
             with tempfile.TemporaryDirectory() as work:
-                nu = read_series(path, "nu", work)
-                strain = read_series(path, "strain", work)
-            samples = [v for v, s in zip(nu, strain) if s >= equilibrate]
+                samples, _ = production_series(path, "nu", equilibrate, work)
             if len(samples) < 100:
                 print("%9.3g %9.3g  (fewer than 100 production samples: skipped)" % (
                     pi_target, gamma))

@@ -34,21 +34,48 @@ class EnsembleShift(unittest.TestCase):
         self.assertAlmostEqual(es.shift(samples, 0.64, slope, curv), -x, delta=1e-12)
         self.assertGreater(es.shift(samples, 0.64, slope, curv), 0.0)
 
-    def test_k_of_blocks_skips_the_equilibration_and_averages_whole_blocks(self):
-        # Samples every 0.01 strain; equilibration to strain 1 is a wild 1000, then Pi alternates
-        # between 1 and e in runs of 10 samples (0.1 strain).
-        strain = [0.01 * (i + 1) for i in range(1100)]
-        pi = [1000.0 if s < 1.0 else (1.0 if ((i - 99) // 10) % 2 == 0 else math.e)
-              for i, s in enumerate(strain)]
+    def test_production_starts_after_the_equilibration_step_as_the_engine_counts(self):
+        # Gamma dt = 0.001, a sample every 10 steps: equilibration to strain 1 is 1000 steps, and
+        # the sample at step 1000 (strain 1 exactly) is the equilibration's last.
+        steps = [10 * (i + 1) for i in range(1100)]
+        strain = [0.001 * s for s in steps]
+        self.assertEqual(es.production_start(steps, strain, 1.0), 100)
+        self.assertEqual(steps[100], 1010)
+        # Samples not on the boundary: every 7 steps, equilibration 1000 steps; 994 < 1000 < 1001.
+        steps = [7 * (i + 1) for i in range(300)]
+        strain = [0.001 * s for s in steps]
+        start = es.production_start(steps, strain, 1.0)
+        self.assertEqual((steps[start - 1], steps[start]), (994, 1001))
+        # Gamma dt that is not a round number: ceil(E / (Gamma dt) - 1e-9) as in the engine.
+        gdt = 0.05 * 10 ** -4.5
+        steps = [20 * (i + 1) for i in range(80000)]
+        strain = [gdt * s for s in steps]
+        start = es.production_start(steps, strain, 2.0)
+        self.assertEqual(steps[start], 20 * (math.ceil(2.0 / gdt - 1e-9) // 20 + 1))
+        # No equilibration: every sample counts.
+        self.assertEqual(es.production_start(steps, strain, 0.0), 0)
+
+    def test_k_of_blocks_averages_whole_blocks(self):
+        # Samples every 0.01 strain; Pi alternates between 1 and e in runs of 10 samples (0.1
+        # strain), and one extra sample at the end makes no whole block.
+        strain = [1.0 + 0.01 * (i + 1) for i in range(1001)]
+        pi = [1.0 if (i // 10) % 2 == 0 else math.e for i in range(1001)]
         # Blocks of one run (0.1 strain): K = ln((1 + e)/2) - 1/2, the two levels.
-        k, block = es.block_k(pi, strain, 1.0, 0.1)
+        k, block = es.block_k(pi, strain, 0.1)
         self.assertAlmostEqual(block, 0.1, delta=1e-9)
         self.assertAlmostEqual(k, math.log((1 + math.e) / 2) - 0.5, delta=1e-12)
         # Blocks of two runs average the levels away: K = 0.
-        k, _ = es.block_k(pi, strain, 1.0, 0.2)
+        k, _ = es.block_k(pi, strain, 0.2)
         self.assertAlmostEqual(k, 0.0, delta=1e-12)
-        # Too few production samples: no estimate.
-        self.assertIsNone(es.block_k(pi[:250], strain[:250], 1.0, 0.1))
+        # Blocks of single samples: K of the samples themselves.
+        k, block = es.block_k(pi, strain, 0.001)
+        self.assertAlmostEqual(block, 0.01, delta=1e-9)
+        mean = sum(pi) / len(pi)
+        self.assertAlmostEqual(k, math.log(mean) - sum(math.log(p) for p in pi) / len(pi),
+                               delta=1e-12)
+        # Too few production samples, or blocks longer than half the run: no estimate.
+        self.assertIsNone(es.block_k(pi[:150], strain[:150], 0.1))
+        self.assertIsNone(es.block_k(pi, strain, 6.0))
 
     def test_a_file_that_is_not_a_database_is_bad_input(self):
         import contextlib
