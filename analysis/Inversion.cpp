@@ -32,6 +32,23 @@ double relativeErrorAt(const std::vector<double>& nu, const std::vector<double>&
     return (1 - t) * rel[j] + t * rel[j + 1];
 }
 
+// The correlation of the interpolated relative errors of Sigma and Pi at x: that of the two
+// straight-line interpolants with independent errors at the bracketing points, sum w_i^2 cov_i /
+// sqrt(sum w_i^2 e_s,i^2 sum w_i^2 e_p,i^2), which Cauchy-Schwarz keeps within [-1, 1]. (The
+// covariance interpolated like the errors, (1 - t) cov_0 + t cov_1, can exceed the product of
+// the interpolated errors where those change fast between the points, and capping it then set
+// rho to 1.)
+double correlationAt(const std::vector<double>& nu, const std::vector<double>& rel_sigma,
+                     const std::vector<double>& rel_pi, const std::vector<double>& cov, double x) {
+    const std::size_t j = bracket(nu, x);
+    const double t = std::clamp((x - nu[j]) / (nu[j + 1] - nu[j]), 0.0, 1.0);
+    const double w0 = (1 - t) * (1 - t), w1 = t * t;
+    const double ss = w0 * rel_sigma[j] * rel_sigma[j] + w1 * rel_sigma[j + 1] * rel_sigma[j + 1];
+    const double pp = w0 * rel_pi[j] * rel_pi[j] + w1 * rel_pi[j + 1] * rel_pi[j + 1];
+    const double sp = w0 * cov[j] + w1 * cov[j + 1];
+    return ss * pp > 0.0 ? std::clamp(sp / std::sqrt(ss * pp), -1.0, 1.0) : 0.0;
+}
+
 } // namespace
 
 std::string_view statusName(InversionStatus s) {
@@ -130,28 +147,44 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         const double stat = e_pi / slope;
         const double interp = 0.5 * std::abs(r.nu - linear_nu_of_pi.linear(y));
         r.nu_err = std::hypot(stat, interp);
-        const MonotoneInterpolant sigma_of_nu(nu, log_sigma);
-        const double log_s = sigma_of_nu(r.nu);
-        const double s_interp = 0.5 * std::abs(log_s - sigma_of_nu.linear(r.nu));
-        // d ln Sigma* = d ln Sigma(nu*) + S d nu*, d nu* = -d ln Pi(nu*) / P (S, P: the slopes of
-        // ln Sigma and ln Pi in nu), so the errors of Sigma and Pi enter as
+        // sigma/p at Pi* from the ratio: ln mu = ln(Sigma/Pi) of the grid points, interpolated in
+        // nu at nu*. Near jamming Sigma and Pi both diverge while their ratio varies slowly, so
+        // the ratio's cubic is well conditioned where ln Sigma's is not, and nu*'s interpolation
+        // error reaches it only through the ratio's slope M, not through d ln Sigma/d nu. Where ln
+        // Sigma is affine in ln Pi, so is ln mu, and its cubic (which commutes with affine maps)
+        // at the cubic's nu* is exact.
+        std::vector<double> log_mu(nu.size());
+        for (std::size_t i = 0; i < nu.size(); ++i)
+            log_mu[i] = log_sigma[i] - log_pi[i];
+        const MonotoneInterpolant mu_of_nu(nu, log_mu);
+        const double log_m = mu_of_nu(r.nu);
+        const double m_slope = mu_of_nu.derivative(r.nu);
+        // The interpolation's own uncertainty: half the ratio's cubic's difference from its
+        // straight line at nu*, and nu*'s interpolation term carried along the ratio's slope M,
+        // added in quadrature. Where ln mu is affine in ln Pi the two cancel exactly and this
+        // overstates the error; on a ratio bent in ln Pi at the steep end it understates it up to
+        // 2.1 times (tests/analysis/InversionTest.cpp). It replaces nu*'s term carried along
+        // d ln Sigma/d nu = P + M, which is P/M times larger (about 10 near jamming) and counted
+        // the one bend of the grid's ln Pi(nu) once in nu* and again in ln Sigma.
+        const double m_interp =
+            std::hypot(0.5 * std::abs(log_m - mu_of_nu.linear(r.nu)), m_slope * interp);
+        // d ln mu* = d ln Sigma(nu*) - d ln Pi(nu*) + M d nu*, d nu* = -d ln Pi(nu*) / P, so with
+        // S = P + M (d ln Sigma / d nu along the grid) the errors of Sigma and Pi enter as
         //   e_s^2 + (S/P)^2 e_p^2 - 2 (S/P) cov,  cov = rho e_s e_p,
         // which the correlation of the runs' Sigma and Pi (rho > 0) makes much smaller than the
-        // independent sum. The covariance is interpolated like the errors, and kept within
-        // +-e_s e_p (|rho| <= 1 after interpolation).
+        // independent sum. The errors are interpolated linearly, rho as correlationAt says.
         const double e_sigma = relativeErrorAt(nu, rel_sigma, r.nu);
-        const double s_slope = sigma_of_nu.derivative(r.nu);
-        const double c =
-            std::clamp(relativeErrorAt(nu, cov, r.nu), -e_sigma * e_pi, e_sigma * e_pi);
+        const double s_slope = slope + m_slope;
+        const double rho = correlationAt(nu, rel_sigma, rel_pi, cov, r.nu);
+        const double c = rho * e_sigma * e_pi;
         const std::size_t j = bracket(nu, r.nu);
-        if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0 && e_sigma * e_pi > 0.0)
-            r.sigma_pi_corr = c / (e_sigma * e_pi);
+        if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0) r.sigma_pi_corr = rho;
         const double rel_s =
-            std::sqrt(std::max(0.0, e_sigma * e_sigma + std::pow(s_slope * r.nu_err, 2) +
-                                        s_interp * s_interp - 2.0 * (s_slope / slope) * c));
-        r.sigma = std::exp(log_s);
+            std::sqrt(std::max(0.0, e_sigma * e_sigma + std::pow(s_slope * stat, 2) +
+                                        m_interp * m_interp - 2.0 * (s_slope / slope) * c));
+        r.friction = std::exp(log_m);
+        r.sigma = r.friction * pi_target;
         r.sigma_err = r.sigma * rel_s;
-        r.friction = r.sigma / pi_target;
         r.friction_err = r.friction * rel_s;
         r.status = InversionStatus::Ok;
         out.push_back(r);
