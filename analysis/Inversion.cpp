@@ -24,29 +24,12 @@ std::size_t bracket(const std::vector<double>& nu, double x) {
     return j;
 }
 
-// Relative error (or relative covariance) interpolated linearly in nu between the bracketing grid
-// points.
+// A relative error (or the correlation of two) interpolated linearly in nu between the bracketing
+// grid points.
 double relativeErrorAt(const std::vector<double>& nu, const std::vector<double>& rel, double x) {
     const std::size_t j = bracket(nu, x);
     const double t = std::clamp((x - nu[j]) / (nu[j + 1] - nu[j]), 0.0, 1.0);
     return (1 - t) * rel[j] + t * rel[j + 1];
-}
-
-// The correlation of the interpolated relative errors of Sigma and Pi at x: that of the two
-// straight-line interpolants with independent errors at the bracketing points, sum w_i^2 cov_i /
-// sqrt(sum w_i^2 e_s,i^2 sum w_i^2 e_p,i^2), which Cauchy-Schwarz keeps within [-1, 1]. (The
-// covariance interpolated like the errors, (1 - t) cov_0 + t cov_1, can exceed the product of
-// the interpolated errors where those change fast between the points, and capping it then set
-// rho to 1.)
-double correlationAt(const std::vector<double>& nu, const std::vector<double>& rel_sigma,
-                     const std::vector<double>& rel_pi, const std::vector<double>& cov, double x) {
-    const std::size_t j = bracket(nu, x);
-    const double t = std::clamp((x - nu[j]) / (nu[j + 1] - nu[j]), 0.0, 1.0);
-    const double w0 = (1 - t) * (1 - t), w1 = t * t;
-    const double ss = w0 * rel_sigma[j] * rel_sigma[j] + w1 * rel_sigma[j + 1] * rel_sigma[j + 1];
-    const double pp = w0 * rel_pi[j] * rel_pi[j] + w1 * rel_pi[j + 1] * rel_pi[j + 1];
-    const double sp = w0 * cov[j] + w1 * cov[j + 1];
-    return ss * pp > 0.0 ? std::clamp(sp / std::sqrt(ss * pp), -1.0, 1.0) : 0.0;
 }
 
 } // namespace
@@ -74,8 +57,8 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         r.pi_target = pi_target;
         r.gamma = gamma;
         r.inertial = gamma / std::sqrt(pi_target);
-        // cov: rho e_sigma e_pi, the relative covariance of Sigma and Pi (0 where rho is unknown)
-        std::vector<double> nu, log_pi, rel_pi, log_sigma, rel_sigma, cov, has_rho;
+        // rho: the correlation of the errors of Sigma and Pi (0 where it is unknown)
+        std::vector<double> nu, log_pi, rel_pi, log_sigma, rel_sigma, rho, has_rho;
         for (const StatePoint& p : table.atGamma(gamma)) {
             auto usable = [](const ValueError& v) {
                 return v.value > 0.0 && std::isfinite(v.value) && std::isfinite(v.error) &&
@@ -88,7 +71,7 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
             log_sigma.push_back(std::log(p.sigma.value));
             rel_sigma.push_back(p.sigma.error / p.sigma.value);
             const bool known = std::isfinite(p.sigma_pi_corr);
-            cov.push_back(known ? p.sigma_pi_corr * rel_sigma.back() * rel_pi.back() : 0.0);
+            rho.push_back(known ? std::clamp(p.sigma_pi_corr, -1.0, 1.0) : 0.0);
             has_rho.push_back(known ? 1.0 : 0.0);
         }
         const double y = std::log(pi_target);
@@ -136,7 +119,7 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         };
         nu = slice(nu), log_pi = slice(log_pi), rel_pi = slice(rel_pi);
         log_sigma = slice(log_sigma), rel_sigma = slice(rel_sigma);
-        cov = slice(cov), has_rho = slice(has_rho);
+        rho = slice(rho), has_rho = slice(has_rho);
         const MonotoneInterpolant pi_of_nu(nu, log_pi);
         const MonotoneInterpolant linear_nu_of_pi(log_pi, nu); // only its linear() is used
         r.nu = pi_of_nu.inverse(y);
@@ -150,9 +133,9 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         // sigma/p at Pi* from the ratio: ln mu = ln(Sigma/Pi) of the grid points, interpolated in
         // nu at nu*. Near jamming Sigma and Pi both diverge while their ratio varies slowly, so
         // the ratio's cubic is well conditioned where ln Sigma's is not, and nu*'s interpolation
-        // error reaches it only through the ratio's slope M, not through d ln Sigma/d nu. Where ln
-        // Sigma is affine in ln Pi, so is ln mu, and its cubic (which commutes with affine maps)
-        // at the cubic's nu* is exact.
+        // error reaches it only through the ratio's slope M, not through d ln Sigma/d nu. (Where
+        // ln Sigma is affine in ln Pi, both the ratio's cubic and ln Sigma's at the cubic's nu* are
+        // exact, since the cubic commutes with affine maps; what differs is the error term.)
         std::vector<double> log_mu(nu.size());
         for (std::size_t i = 0; i < nu.size(); ++i)
             log_mu[i] = log_sigma[i] - log_pi[i];
@@ -164,21 +147,25 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         // added in quadrature. Where ln mu is affine in ln Pi the two cancel exactly and this
         // overstates the error; on a ratio bent in ln Pi at the steep end it understates it up to
         // 2.1 times (tests/analysis/InversionTest.cpp). It replaces nu*'s term carried along
-        // d ln Sigma/d nu = P + M, which is P/M times larger (about 10 near jamming) and counted
-        // the one bend of the grid's ln Pi(nu) once in nu* and again in ln Sigma.
+        // S = d ln Sigma/d nu = P + M, which is |S/M| times larger (about 9 near jamming, where
+        // sigma/p ~ I^(1/5) makes M = -P/10) and counted the one bend of the grid's ln Pi(nu) once
+        // in nu* and again in ln Sigma.
         const double m_interp =
             std::hypot(0.5 * std::abs(log_m - mu_of_nu.linear(r.nu)), m_slope * interp);
         // d ln mu* = d ln Sigma(nu*) - d ln Pi(nu*) + M d nu*, d nu* = -d ln Pi(nu*) / P, so with
         // S = P + M (d ln Sigma / d nu along the grid) the errors of Sigma and Pi enter as
         //   e_s^2 + (S/P)^2 e_p^2 - 2 (S/P) cov,  cov = rho e_s e_p,
         // which the correlation of the runs' Sigma and Pi (rho > 0) makes much smaller than the
-        // independent sum. The errors are interpolated linearly, rho as correlationAt says.
+        // independent sum. The errors and rho are each interpolated linearly, so rho at nu* lies
+        // between its values at the bracketing points. (Until 2026-12-16 the covariance was
+        // interpolated and capped at e_s e_p; where the errors change fast between the points it
+        // exceeded that, and the cap set rho to 1.)
         const double e_sigma = relativeErrorAt(nu, rel_sigma, r.nu);
         const double s_slope = slope + m_slope;
-        const double rho = correlationAt(nu, rel_sigma, rel_pi, cov, r.nu);
-        const double c = rho * e_sigma * e_pi;
+        const double rho_at = relativeErrorAt(nu, rho, r.nu);
+        const double c = rho_at * e_sigma * e_pi;
         const std::size_t j = bracket(nu, r.nu);
-        if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0) r.sigma_pi_corr = rho;
+        if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0) r.sigma_pi_corr = rho_at;
         const double rel_s =
             std::sqrt(std::max(0.0, e_sigma * e_sigma + std::pow(s_slope * stat, 2) +
                                         m_interp * m_interp - 2.0 * (s_slope / slope) * c));

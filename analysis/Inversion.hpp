@@ -1,9 +1,9 @@
 #pragma once
 // The constant-pressure friction curve from constant-volume data (the paper's Sec. 4): at each
-// Gamma of the grid, the nu with Pi(Gamma, nu) = Pi* by monotone interpolation of ln Pi in nu, and
-// Sigma there by the same interpolation of ln Sigma; then I = Gamma / sqrt(Pi*) and
-// sigma/p = Sigma / Pi*. A target outside the measured Pi range at that Gamma is reported as out of
-// range, never extrapolated.
+// Gamma of the grid, the nu* with Pi(Gamma, nu*) = Pi* by monotone interpolation of ln Pi in nu,
+// and sigma/p there by the same interpolation of the ratio ln(Sigma/Pi) in nu (Sigma* = (sigma/p)
+// Pi*); then I = Gamma / sqrt(Pi*). A target outside the measured Pi range at that Gamma is
+// reported as out of range, never extrapolated.
 #include <limits>
 #include <string>
 #include <string_view>

@@ -99,10 +99,10 @@ def shift(samples, mean, slope, curvature):
     return -2 * target / (slope + math.sqrt(disc))
 
 
-def read_series(path, name, workdir, dataset="value"):
-    out = os.path.join(workdir, name + "." + dataset + ".txt")
-    subprocess.run(["h5dump", "-d", "/observables/%s/%s" % (name, dataset), "-y", "-w", "0", "-m",
-                    "%.17g", "-o", out, path], check=True, stdout=subprocess.DEVNULL)
+def read_series(path, name, workdir):
+    out = os.path.join(workdir, name + ".txt")
+    subprocess.run(["h5dump", "-d", "/observables/%s/value" % name, "-y", "-w", "0", "-m", "%.17g",
+                    "-o", out, path], check=True, stdout=subprocess.DEVNULL)
     values = []
     with open(out) as f:
         for line in f:
@@ -113,20 +113,21 @@ def read_series(path, name, workdir, dataset="value"):
     return values
 
 
-def production_start(steps, strain, equilibrate):
+def production_start(strain, gamma_dt, equilibrate):
     """The index of the first production sample, as the engine counts them: the samples after step
-    ceil(equilibrate / (Gamma dt) - 1e-9) (engine/SimulationConfig.cpp). The sample at that step,
-    at strain equilibrate itself, is the equilibration's last and is not in the run's means."""
-    gamma_dt = strain[-1] / steps[-1]  # the engine's strain is Gamma dt times the step, exactly
-    equilibration_steps = math.ceil(equilibrate / gamma_dt - 1e-9)
-    return bisect.bisect_right(steps, equilibration_steps)
+    k = ceil(equilibrate / (Gamma dt) - 1e-9) (engine/SimulationConfig.cpp; the sample at step k,
+    at strain equilibrate itself, is the equilibration's last and is not in the run's means). A
+    sample's strain is Gamma dt times its step, so those are the samples above (k + 1/2) Gamma dt.
+    Gamma and dt are the task's, from its database."""
+    k = math.ceil(equilibrate / gamma_dt - 1e-9)
+    return bisect.bisect_right(strain, (k + 0.5) * gamma_dt)
 
 
-def production_series(path, name, equilibrate, workdir):
+def production_series(path, name, equilibrate, gamma_dt, workdir):
     """(values, strains) of the run file's production samples of one observable."""
     values = read_series(path, name, workdir)
     strain = read_series(path, "strain", workdir)
-    start = production_start(read_series(path, "strain", workdir, "step"), strain, equilibrate)
+    start = production_start(strain, gamma_dt, equilibrate)
     return values[start:], strain[start:]
 
 
@@ -180,17 +181,17 @@ def cv_estimates(databases, gamma, slope, curvature, tau_gamma, nu_cp):
     lines = []
     block_strain = tau_gamma / (slope * nu_cp)
     for db in databases:
-        rows = done_tasks(db, "SELECT nu, seed, equilibrate_strain, run_file, gamma FROM tasks "
+        rows = done_tasks(db, "SELECT nu, seed, equilibrate_strain, run_file, gamma, dt FROM tasks "
                           "WHERE ensemble = 'constant-volume' AND status = 'done' "
                           "ORDER BY nu, seed")
-        rows = [r[:4] for r in rows if abs(math.log(r[4] / gamma)) < 1e-6]
+        rows = [r for r in rows if abs(math.log(r[4] / gamma)) < 1e-6]
         runs_dir = os.path.splitext(db)[0] + ".runs"
-        for nu, seed, equilibrate, run_file in rows:
+        for nu, seed, equilibrate, run_file, run_gamma, dt in rows:
             path = os.path.join(runs_dir, run_file)
             if not os.path.isfile(path):
                 continue
             with tempfile.TemporaryDirectory() as work:
-                pi, strain = production_series(path, "pi", equilibrate, work)
+                pi, strain = production_series(path, "pi", equilibrate, run_gamma * dt, work)
             measured = block_k(pi, strain, block_strain)
             if measured is None:
                 continue
@@ -208,16 +209,18 @@ def k_groups(databases, block_strain):
     groups = {}
     skipped = 0
     for db in databases:
-        rows = done_tasks(db, "SELECT nu, gamma, n, equilibrate_strain, run_file FROM tasks WHERE "
-                          "ensemble = 'constant-volume' AND status = 'done'")
+        rows = done_tasks(db, "SELECT nu, gamma, n, equilibrate_strain, run_file, dt FROM tasks "
+                          "WHERE ensemble = 'constant-volume' AND status = 'done' "
+                          "ORDER BY nu, gamma, n, seed")
         runs_dir = os.path.splitext(db)[0] + ".runs"
-        for nu, gamma, n, equilibrate, run_file in rows:
+        for nu, gamma, n, equilibrate, run_file, dt in rows:
             path = os.path.join(runs_dir, run_file)
             if not os.path.isfile(path):
                 skipped += 1
                 continue
             with tempfile.TemporaryDirectory() as work:
-                measured = block_k(*production_series(path, "pi", equilibrate, work), block_strain)
+                measured = block_k(*production_series(path, "pi", equilibrate, gamma * dt, work),
+                                   block_strain)
             if measured is not None:
                 groups.setdefault((round(nu, 6), gamma, n), []).append(measured[0])
     return groups, skipped
@@ -319,17 +322,17 @@ def main():
         "Pi*", "Gamma", "nu", "std nu", "L'", "L''", "CP side", "secants, L''=0",
         "observed"))
     for db in args.databases:
-        rows = done_tasks(db, "SELECT pi_target, gamma, equilibrate_strain, run_file FROM tasks "
+        rows = done_tasks(db, "SELECT pi_target, gamma, equilibrate_strain, run_file, dt FROM tasks "
                           "WHERE ensemble = 'constant-pressure' AND status = 'done' "
                           "ORDER BY pi_target, gamma")
         runs_dir = os.path.splitext(db)[0] + ".runs"
-        for pi_target, gamma, equilibrate, run_file in rows:
+        for pi_target, gamma, equilibrate, run_file, dt in rows:
             path = os.path.join(runs_dir, run_file)
             if not os.path.isfile(path):
                 print("%9.3g %9.3g  (run file %s gone: skipped)" % (pi_target, gamma, run_file))
                 continue
             with tempfile.TemporaryDirectory() as work:
-                samples, _ = production_series(path, "nu", equilibrate, work)
+                samples, _ = production_series(path, "nu", equilibrate, gamma * dt, work)
             if len(samples) < 100:
                 print("%9.3g %9.3g  (fewer than 100 production samples: skipped)" % (
                     pi_target, gamma))

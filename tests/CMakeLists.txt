@@ -77,10 +77,17 @@ if(Python3_FOUND)
     # The arithmetic of the result-check scripts in bench/ against closed forms.
     add_test(NAME bench.EnsembleShift
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/ensemble_shift_test.py)
-    # The same script on the run files of tiny campaigns that jamsweep runs (about 4 s).
-    add_test(NAME bench.EnsembleShiftRunFiles
-        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/ensemble_shift_runs_test.py
-                --jamsweep $<TARGET_FILE:jamsweep>)
+    # The same script on the run files of tiny campaigns that jamsweep runs (about 4 s); it reads
+    # them with h5dump (hdf5-tools, which scripts/install-deps.sh installs).
+    find_program(JAMSWEEP_H5DUMP h5dump)
+    if(JAMSWEEP_H5DUMP)
+        add_test(NAME bench.EnsembleShiftRunFiles
+            COMMAND ${Python3_EXECUTABLE}
+                    ${PROJECT_SOURCE_DIR}/tests/bench/ensemble_shift_runs_test.py
+                    --jamsweep $<TARGET_FILE:jamsweep>)
+    else()
+        message(WARNING "h5dump not found: bench.EnsembleShiftRunFiles is not built")
+    endif()
     add_test(NAME bench.FiniteSize
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/finite_size_test.py)
     add_test(NAME bench.InversionLeaveOneOut

@@ -263,38 +263,43 @@ double steepNu(double pi) {
 
 } // namespace
 
-TEST(Inversion, WhereSigmaIsAffineInPiTheFrictionIsExactAndNuStarsBendIsNotCountedTwice) {
-    // mu = 0.12 (Pi / Pi_0)^0.1 (sigma/p = mu(I) with mu ~ I^0.2 at one Gamma), so ln mu = 0.1 ln
-    // Pi + const: the cubic commutes with that map, and the ratio's cubic at the cubic's nu* is
-    // exact though nu* itself is not. The reported error carries nu*'s interpolation term along
-    // the ratio's slope, 0.1 P, with the ratio's own cubic-against-line term (together 0.09 to
-    // 0.17 of the old term here); carried along d ln Sigma/d nu = 1.1 P, as it was, it was 11
-    // times the first.
-    const ModelTable t = steepTable(
-        [](double nu) { return std::log(0.12) + 0.1 * (-3.0 * std::log((0.6475 - nu) / 0.01)); });
-    int checked = 0;
-    for (double pi : {2e-4, 5e-4, 1e-3, 2e-3, 5e-3}) {
-        const auto pts = invertAtPressure(t, pi);
-        ASSERT_EQ(pts.size(), 1u);
-        const InversionPoint& p = pts[0];
-        ASSERT_EQ(p.status, InversionStatus::Ok) << pi;
-        const double truth = 0.12 * std::pow(pi / std::exp(-9.0), 0.1);
-        EXPECT_NEAR(p.friction / truth, 1.0, 1e-9) << pi;
-        EXPECT_GT(std::abs(p.nu - steepNu(pi)), 1e-6) << "nu* itself is not exact at " << pi;
-        const double big_p = 3.0 / (0.6475 - p.nu); // d ln Pi / d nu
-        EXPECT_LT(p.friction_err / p.friction, 0.25 * (1.1 * big_p * p.nu_err)) << pi;
-        EXPECT_GT(p.friction_err / p.friction, 0.05 * (1.1 * big_p * p.nu_err)) << pi;
-        ++checked;
+TEST(Inversion, WhereSigmaOverPIsAPowerOfPiNuStarsBendIsNotCountedTwiceInItsError) {
+    // sigma/p = mu(I) ~ I^(1/5) at one Gamma is mu ~ Pi^(-1/10): ln mu = -0.1 ln Pi + const, and
+    // with the opposite sign, +0.1. The cubic commutes with affine maps, so sigma/p is exact though
+    // nu* is not. The reported error carries nu*'s interpolation term (nu_err here; the
+    // statistical errors are 1e-6) along the ratio's slope |M| = 0.1 P, with the ratio's own
+    // cubic-against-line term in quadrature; carried along S = d ln Sigma/d nu = (1 -+ 0.1) P, as
+    // it was, it was 9 (11) times the first.
+    for (const double a : {-0.1, 0.1}) {
+        const double log_mu0 = std::log(0.12);
+        ModelTable t = steepTable([](double) { return 0.0; });
+        for (StatePoint& p : t.points) {
+            p.sigma.value = p.pi.value * std::exp(log_mu0 + a * (std::log(p.pi.value) + 9.0));
+            p.sigma.error = 1e-6 * p.sigma.value;
+        }
+        for (double pi : {2e-4, 5e-4, 1e-3, 2e-3, 5e-3}) {
+            const auto pts = invertAtPressure(t, pi);
+            ASSERT_EQ(pts.size(), 1u);
+            const InversionPoint& p = pts[0];
+            ASSERT_EQ(p.status, InversionStatus::Ok) << pi;
+            EXPECT_NEAR(p.friction / std::exp(log_mu0 + a * (std::log(pi) + 9.0)), 1.0, 1e-9);
+            EXPECT_GT(std::abs(p.nu - steepNu(pi)), 1e-6) << "nu* itself is not exact at " << pi;
+            const double big_p = 3.0 / (0.6475 - p.nu); // d ln Pi / d nu
+            const double m_term = 0.1 * big_p * p.nu_err, old_term = (1 + a) * big_p * p.nu_err;
+            const double rel = p.friction_err / p.friction;
+            EXPECT_GT(rel, 0.99 * m_term) << "a " << a << ", Pi* " << pi;
+            EXPECT_LT(rel, 2.0 * m_term) << "a " << a << ", Pi* " << pi;
+            EXPECT_LT(rel, 0.25 * old_term) << "a " << a << ", Pi* " << pi;
+        }
     }
-    EXPECT_EQ(checked, 5);
 }
 
 TEST(Inversion, TheInterpolationTermOfSigmaOverPIsOfTheSizeOfItsError) {
     // mu falls with nu at a curvature that bends the (ln Pi, ln mu) curve: ln mu = ln 0.2 - 600
     // (nu - 0.62)^2 (mu 0.2 at 0.62, 0.137 at 0.645). Over 60 targets on the grid, the reported
     // error (interpolation only) must be of the size of the true error of ln(sigma/p): in RMS
-    // within a factor 2 either way, and nowhere above 2.5 times the term (2.1 at most here, on the
-    // last interval, where nu*'s own term falls short).
+    // within a factor 2 either way (1.21 here), and nowhere above 2.5 times the term (2.1 at most
+    // here, on the last interval, where nu*'s own term falls short).
     auto log_mu = [](double nu) { return std::log(0.2) - 600.0 * (nu - 0.62) * (nu - 0.62); };
     const ModelTable t = steepTable(log_mu);
     double err2 = 0, term2 = 0, worst = 0;
@@ -307,7 +312,7 @@ TEST(Inversion, TheInterpolationTermOfSigmaOverPIsOfTheSizeOfItsError) {
         const double term = pts[0].friction_err / pts[0].friction;
         EXPECT_LT(err, 2.5 * term + 1e-5) << "Pi* " << pi;
         err2 += err * err, term2 += term * term;
-        worst = std::max(worst, err / (term + 1e-5));
+        if (term > 0) worst = std::max(worst, err / term);
     }
     const double ratio = std::sqrt(err2 / term2);
     RecordProperty("rms_error_over_term", std::to_string(ratio));
@@ -320,9 +325,8 @@ TEST(Inversion, TheCorrelationAtNuStarStaysBelowOneWhereTheErrorsChangeFastBetwe
     // The paper data's case at Pi* = 1.25e-3, Gamma = 10^-4.5: rho 0.996 at nu = 0.64 with errors
     // of 5.5% (Sigma) and 5.9% (Pi), 0.959 at 0.645 with 1.8% and 2.0%, nu* near 0.644. The
     // covariance interpolated like the errors exceeded the product of the interpolated errors
-    // there, and the cap set rho to 1 (and the error of sigma/p to |e_s - (S/P) e_p|, 0.3%). The
-    // correlation of the interpolants with independent errors at the two points lies between the
-    // two rho.
+    // there, and the cap set rho to 1 (and the error of sigma/p to |e_s - (S/P) e_p|, 0.26%).
+    // rho interpolated itself stays between the two.
     ModelTable t;
     t.model = {"linear", 1728, 1.0, 0.05};
     const double rel_s[] = {0.05, 0.0552, 0.0178}, rel_p[] = {0.055, 0.0588, 0.0202};
@@ -338,24 +342,20 @@ TEST(Inversion, TheCorrelationAtNuStarStaysBelowOneWhereTheErrorsChangeFastBetwe
         p.sigma_pi_corr = rho[i];
         t.points.push_back(p);
     }
-    const double target = 3.0e-4 * std::pow(10.0, 0.82); // t ~ 0.82 of the way to 0.645
+    const double target = 3.0e-4 * std::pow(10.0, 0.82); // ln Pi is linear in nu: nu* = 0.6441
     const auto pts = invertAtPressure(t, target);
     ASSERT_EQ(pts.size(), 1u);
     const InversionPoint& p = pts[0];
     ASSERT_EQ(p.status, InversionStatus::Ok);
-    ASSERT_GT(p.nu, 0.643);
-    ASSERT_LT(p.nu, 0.645);
-    const double u = (p.nu - 0.64) / 0.005, w0 = (1 - u) * (1 - u), w1 = u * u;
-    const double by_hand = (w0 * rho[1] * rel_s[1] * rel_p[1] + w1 * rho[2] * rel_s[2] * rel_p[2]) /
-                           std::sqrt((w0 * rel_s[1] * rel_s[1] + w1 * rel_s[2] * rel_s[2]) *
-                                     (w0 * rel_p[1] * rel_p[1] + w1 * rel_p[2] * rel_p[2]));
-    EXPECT_NEAR(p.sigma_pi_corr, by_hand, 1e-12);
+    EXPECT_NEAR(p.nu, 0.6441, 1e-12);
     EXPECT_GT(p.sigma_pi_corr, 0.959);
     EXPECT_LT(p.sigma_pi_corr, 0.996);
-    // sigma/p is exactly 0.15 (ln mu is flat), and its error is the propagation with that rho.
+    // sigma/p is exactly 0.15 (ln mu is flat, M = 0, S = P, and no interpolation term), and its
+    // error the propagation with the errors and rho at nu*: e_s 2.454%, e_p 2.715%, rho 0.96566.
     EXPECT_NEAR(p.friction, 0.15, 1e-12);
-    const double es = (1 - u) * rel_s[1] + u * rel_s[2], ep = (1 - u) * rel_p[1] + u * rel_p[2];
-    const double var = es * es + ep * ep - 2 * p.sigma_pi_corr * es * ep; // S = P: M = 0
-    EXPECT_NEAR(p.friction_err / p.friction, std::sqrt(var), 1e-9);
-    EXPECT_GT(p.friction_err / p.friction, 0.005);
+    const double es = 0.18 * 0.0552 + 0.82 * 0.0178, ep = 0.18 * 0.0588 + 0.82 * 0.0202;
+    const double r = 0.18 * 0.996 + 0.82 * 0.959;
+    EXPECT_NEAR(p.sigma_pi_corr, r, 1e-12);
+    EXPECT_NEAR(p.friction_err / p.friction, std::sqrt(es * es + ep * ep - 2 * r * es * ep), 1e-9);
+    EXPECT_GT(p.friction_err / p.friction, 0.007);
 }

@@ -116,7 +116,7 @@ class EnsembleShiftOnRunFiles(unittest.TestCase):
             for rec in self.runs(db):
                 path = os.path.join(os.path.splitext(db)[0] + ".runs", rec[0])
                 with tempfile.TemporaryDirectory() as work:
-                    values, strain = es.production_series(path, name, EQUIL, work)
+                    values, strain = es.production_series(path, name, EQUIL, GAMMA * DT, work)
                 # The same samples as the independent read, and so the engine's mean of them.
                 self.assertEqual(values, engine_production(path, name))
                 self.assertEqual(len(values), round(PROD / (GAMMA * DT)) // attribute(
@@ -141,7 +141,7 @@ class EnsembleShiftOnRunFiles(unittest.TestCase):
         out = io.StringIO()
         with contextlib.redirect_stdout(out):
             self.assertTrue(es.k_table([self.small, self.large], 0.0))
-        k_small = sum(expected) / 2
+        k_small = sum(groups[(0.6, GAMMA, 64)]) / 2  # the printed mean, from the same numbers
         k_large = groups[(0.6, GAMMA, 128)][0]
         self.assertIn("K(N=64)/K(N=128) = %.2f +- nan (N ratio 2.00)" % (k_small / k_large),
                       out.getvalue())

@@ -36,24 +36,30 @@ class EnsembleShift(unittest.TestCase):
 
     def test_production_starts_after_the_equilibration_step_as_the_engine_counts(self):
         # Gamma dt = 0.001, a sample every 10 steps: equilibration to strain 1 is 1000 steps, and
-        # the sample at step 1000 (strain 1 exactly) is the equilibration's last.
+        # the sample at step 1000 (strain 1 to rounding) is the equilibration's last.
         steps = [10 * (i + 1) for i in range(1100)]
         strain = [0.001 * s for s in steps]
-        self.assertEqual(es.production_start(steps, strain, 1.0), 100)
+        self.assertEqual(es.production_start(strain, 0.001, 1.0), 100)
         self.assertEqual(steps[100], 1010)
         # Samples not on the boundary: every 7 steps, equilibration 1000 steps; 994 < 1000 < 1001.
         steps = [7 * (i + 1) for i in range(300)]
         strain = [0.001 * s for s in steps]
-        start = es.production_start(steps, strain, 1.0)
+        start = es.production_start(strain, 0.001, 1.0)
         self.assertEqual((steps[start - 1], steps[start]), (994, 1001))
-        # Gamma dt that is not a round number: ceil(E / (Gamma dt) - 1e-9) as in the engine.
-        gdt = 0.05 * 10 ** -4.5
+        # A Gamma dt that is not a round number: ceil(E / (Gamma dt) - 1e-9) as in the engine,
+        # 1264912 steps at Gamma = 10^-4.5, dt = 0.05, E = 2; the first sample after it, every 20.
+        gdt = 10 ** -4.5 * 0.05
         steps = [20 * (i + 1) for i in range(80000)]
         strain = [gdt * s for s in steps]
-        start = es.production_start(steps, strain, 2.0)
-        self.assertEqual(steps[start], 20 * (math.ceil(2.0 / gdt - 1e-9) // 20 + 1))
-        # No equilibration: every sample counts.
-        self.assertEqual(es.production_start(steps, strain, 0.0), 0)
+        start = es.production_start(strain, gdt, 2.0)
+        self.assertEqual(steps[start], 1264920)
+        self.assertEqual(steps[start - 1], 1264900)
+        # And a run whose equilibration ends on a sample: E = 1264900 steps' strain exactly.
+        start = es.production_start(strain, gdt, 1264900 * gdt)
+        self.assertEqual(steps[start], 1264920)
+        # No equilibration: every sample counts; no sample: nothing.
+        self.assertEqual(es.production_start(strain, gdt, 0.0), 0)
+        self.assertEqual(es.production_start([], gdt, 2.0), 0)
 
     def test_k_of_blocks_averages_whole_blocks(self):
         # Samples every 0.01 strain; Pi alternates between 1 and e in runs of 10 samples (0.1
