@@ -1,26 +1,168 @@
 #include "cli/FillCorrelationsCommand.hpp"
 
+#include <oneapi/tbb/task_arena.h>
+
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "analysis/NumberText.hpp"
 #include "cli/DatabaseArgument.hpp"
+#include "cli/StopSignal.hpp"
 #include "engine/Error.hpp"
+#include "jamsweep_version.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "sweep/CorrelationFill.hpp"
+#include "sweep/CorrelationRerun.hpp"
 
 namespace jamsweep::cli {
 
-void addFillCorrelationsCommand(CLI::App& app) {
+namespace {
+
+// The fill itself: every lock first (a database that a campaign is running refuses the lot,
+// unchanged), then each database's plan, written when there is something to write.
+void fillDatabases(const std::vector<std::filesystem::path>& paths) {
+    std::vector<std::unique_ptr<ProcessLock>> locks;
+    for (const std::filesystem::path& p : paths)
+        locks.push_back(ResultStore::lockForWriting(p));
+    for (std::size_t k = 0; k < paths.size(); ++k) {
+        CorrelationFillPlan plan;
+        std::int64_t version = 0;
+        {
+            ResultStore ro = ResultStore::openForReading(paths[k]);
+            version = ro.schemaVersion();
+            plan = planCorrelationFill(ro);
+        }
+        // Written only when there is something to write: a database older than schema 6 is
+        // migrated then (an older jamsweep refuses it afterwards), and left as it is otherwise.
+        if (!plan.fills.empty()) {
+            ResultStore store = ResultStore::openForWriting(paths[k], std::move(locks[k]));
+            applyCorrelationFill(store, plan);
+        }
+        std::printf(
+            "%s: %zu of %lld results without a Sigma-Pi correlation filled from their run "
+            "files (%lld without a run file, %lld unusable, %lld not holding the recorded "
+            "result, %lld whose samples did not reproduce the run, %lld with too few blocks "
+            "for one)%s\n",
+            paths[k].c_str(), plan.fills.size(), static_cast<long long>(plan.without),
+            static_cast<long long>(plan.no_file), static_cast<long long>(plan.unusable),
+            static_cast<long long>(plan.not_final), static_cast<long long>(plan.not_matching),
+            static_cast<long long>(plan.no_correlation),
+            !plan.fills.empty() && version < kSchemaVersion
+                ? ("; migrated from schema " + std::to_string(version) + " to " +
+                   std::to_string(kSchemaVersion))
+                      .c_str()
+                : "");
+    }
+}
+
+struct RerunArguments {
+    bool rerun = false, dry_run = false;
+    double gamma_min = 0.0, max_cost = 0.0, checkpoint_interval_s = 120.0;
+    int threads = 0;
+};
+
+std::string describe(const TaskSpec& spec) {
+    const SimulationConfig& c = spec.config;
+    char text[160];
+    if (c.ensemble == Ensemble::ConstantPressure)
+        std::snprintf(text, sizeof text, "%s Pi*=%.4g Gamma=%.3g seed=%llu",
+                      std::string(lawName(c.law)).c_str(), c.pi_target, c.shear_rate,
+                      static_cast<unsigned long long>(c.seed));
+    else
+        std::snprintf(text, sizeof text, "%s nu=%.4g Gamma=%.3g seed=%llu",
+                      std::string(lawName(c.law)).c_str(), c.nu, c.shear_rate,
+                      static_cast<unsigned long long>(c.seed));
+    return text;
+}
+
+// Reruns, database by database, the results without a correlation whose run files are gone;
+// false if a stop signal cut them short. Needs no lock: it writes run files of finished tasks only.
+bool rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunArguments& a) {
+    const std::atomic<bool>& stop = installStopHandlers();
+    TaskRunOptions options;
+    options.checkpoint_interval_s = a.checkpoint_interval_s;
+    options.code_version = JAMSWEEP_VERSION;
+    options.stop = &stop;
+    const int threads = a.threads > 0 ? a.threads : tbb::this_task_arena::max_concurrency();
+    for (const std::filesystem::path& path : paths) {
+        std::vector<RerunCandidate> all;
+        std::filesystem::path runs;
+        {
+            ResultStore ro = ResultStore::openForReading(path);
+            runs = ro.runsDirectory();
+            all = planCorrelationFill(ro).rerunnable;
+        }
+        const std::vector<RerunCandidate> chosen = selectReruns(all, a.gamma_min, a.max_cost);
+        double cost = 0.0;
+        for (const RerunCandidate& c : chosen)
+            cost += c.spec.cost;
+        std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
+                    "them; %s %zu (%.3g particle-steps, Gamma >= %.3g%s), cheapest first\n",
+                    path.c_str(), all.size(), a.dry_run ? "would rerun" : "rerunning",
+                    chosen.size(), cost, a.gamma_min,
+                    a.max_cost > 0.0 ? (", at most " + analysis::numberText(a.max_cost, "%.3g") +
+                                        " particle-steps")
+                                           .c_str()
+                                     : "");
+        if (a.dry_run) {
+            for (const RerunCandidate& c : chosen)
+                std::printf("  %s (%.3g particle-steps)\n", describe(c.spec).c_str(), c.spec.cost);
+            continue;
+        }
+        std::fflush(stdout);
+        const auto done = [](const RerunCandidate& c, const RerunOutcome& o) {
+            static constexpr const char* kWhat[] = {
+                "reproduced the recorded result", "DID NOT reproduce the recorded result", "failed",
+                "interrupted (its checkpoint is kept)"};
+            std::printf("  rerun %s: %s%s%s (%.0f s)\n", describe(c.spec).c_str(),
+                        kWhat[static_cast<int>(o.kind)], o.error.empty() ? "" : ": ",
+                        o.error.c_str(), o.wall_s);
+            std::fflush(stdout);
+        };
+        rerunTasks(chosen, runs, threads, options, done);
+        if (stop.load()) return false;
+    }
+    return true;
+}
+
+} // namespace
+
+void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
     auto targets = std::make_shared<std::vector<std::string>>();
+    auto rerun = std::make_shared<RerunArguments>();
     CLI::App* cmd = app.add_subcommand(
         "fill-correlations",
         "Recompute the Sigma-Pi correlation of finished results that lack it from their run files");
     cmd->add_option("targets", *targets, "Campaign files (.toml) or databases")->required();
-    cmd->callback([targets]() {
+    cmd->add_flag("--rerun", rerun->rerun,
+                  "First rerun the tasks whose run files are gone, to write them again (the "
+                  "engine is deterministic: only a rerun that reproduces the recorded result "
+                  "bit for bit fills anything); needs no lock, so it can run beside a campaign, "
+                  "but the fill that follows does");
+    cmd->add_option("--gamma-min", rerun->gamma_min, "With --rerun: only tasks at Gamma >= this")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-particle-steps", rerun->max_cost,
+                    "With --rerun: at most this many particle-steps of reruns, cheapest first")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", rerun->threads, "With --rerun: reruns at a time (default: cores)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--checkpoint-interval", rerun->checkpoint_interval_s,
+                    "With --rerun: seconds between a rerun's checkpoints (default 120)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--dry-run", rerun->dry_run,
+                  "With --rerun: list the reruns and their cost, and run or fill nothing");
+    cmd->callback([targets, rerun, &exit_code]() {
+        const bool rerun_given =
+            rerun->gamma_min > 0.0 || rerun->max_cost > 0.0 || rerun->threads > 0 || rerun->dry_run;
+        if (rerun_given && !rerun->rerun)
+            throw Error(ErrorCode::InvalidInput,
+                        "--gamma-min, --max-particle-steps, --threads and --dry-run go with "
+                        "--rerun");
         std::vector<std::filesystem::path> paths;
         for (const std::string& t : *targets)
             paths.push_back(resolveDatabase(t, ""));
@@ -28,39 +170,25 @@ void addFillCorrelationsCommand(CLI::App& app) {
         // Each must be a jamsweep database already: refused before anything is created beside it.
         for (const std::filesystem::path& p : paths)
             ResultStore::openForReading(p);
-        // Every lock first: a database that a campaign is running refuses the lot, unchanged.
-        std::vector<std::unique_ptr<ProcessLock>> locks;
-        for (const std::filesystem::path& p : paths)
-            locks.push_back(ResultStore::lockForWriting(p));
-        for (std::size_t k = 0; k < paths.size(); ++k) {
-            CorrelationFillPlan plan;
-            std::int64_t version = 0;
-            {
-                ResultStore ro = ResultStore::openForReading(paths[k]);
-                version = ro.schemaVersion();
-                plan = planCorrelationFill(ro);
+        if (rerun->rerun) {
+            if (!rerunMissing(paths, *rerun)) {
+                std::fprintf(stderr, "jamsweep: stopped; the reruns' checkpoints are kept, and "
+                                     "the same command continues them\n");
+                exit_code = 128 + (stopSignal() ? stopSignal() : 2);
+                return;
             }
-            // Written only when there is something to write: a database older than schema 6 is
-            // migrated then (an older jamsweep refuses it afterwards), and left as it is otherwise.
-            if (!plan.fills.empty()) {
-                ResultStore store = ResultStore::openForWriting(paths[k], std::move(locks[k]));
-                applyCorrelationFill(store, plan);
+            if (rerun->dry_run) return;
+            try {
+                fillDatabases(paths);
+            } catch (const Error&) {
+                std::fprintf(stderr, "jamsweep: the reruns' run files are written; fill them in "
+                                     "with `jamsweep fill-correlations` once the database is "
+                                     "free\n");
+                throw;
             }
-            std::printf(
-                "%s: %zu of %lld results without a Sigma-Pi correlation filled from their run "
-                "files (%lld without a run file, %lld unusable, %lld not holding the recorded "
-                "result, %lld whose samples did not reproduce the run, %lld with too few blocks "
-                "for one)%s\n",
-                paths[k].c_str(), plan.fills.size(), static_cast<long long>(plan.without),
-                static_cast<long long>(plan.no_file), static_cast<long long>(plan.unusable),
-                static_cast<long long>(plan.not_final), static_cast<long long>(plan.not_matching),
-                static_cast<long long>(plan.no_correlation),
-                !plan.fills.empty() && version < kSchemaVersion
-                    ? ("; migrated from schema " + std::to_string(version) + " to " +
-                       std::to_string(kSchemaVersion))
-                          .c_str()
-                    : "");
+            return;
         }
+        fillDatabases(paths);
     });
 }
 

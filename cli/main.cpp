@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     jamsweep::cli::addReportCommand(app);
     jamsweep::cli::addSlurmCommand(app);
     jamsweep::cli::addTopUpCommand(app);
-    jamsweep::cli::addFillCorrelationsCommand(app);
+    jamsweep::cli::addFillCorrelationsCommand(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -2,6 +2,7 @@ add_library(jamsweep_sweep
     Campaign.cpp
     CampaignRun.cpp
     CorrelationFill.cpp
+    CorrelationRerun.cpp
     FarmMessage.cpp
     Progress.cpp
     Scheduler.cpp

@@ -41,6 +41,7 @@ CorrelationFillPlan planCorrelationFill(ResultStore& store) {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec)) {
             ++plan.no_file;
+            plan.rerunnable.push_back({result.task, spec, result.sigma, result.pi});
             continue;
         }
         RunFileContents file;
@@ -65,6 +66,7 @@ CorrelationFillPlan planCorrelationFill(ResultStore& store) {
         };
         if (!file.checkpoint || !holdsResult(*file.checkpoint)) {
             ++plan.not_final;
+            plan.rerunnable.push_back({result.task, spec, result.sigma, result.pi});
             continue;
         }
         const ReplayedCorrelation r = correlationFromSeries(file.series, equil, *file.checkpoint);

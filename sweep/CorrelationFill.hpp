@@ -16,9 +16,18 @@
 
 namespace jamsweep {
 
+// A finished result without the correlation whose run file is gone, or does not hold the result
+// (an interrupted rerun's): a rerun of the task can write it again (sweep/CorrelationRerun.hpp).
+struct RerunCandidate {
+    std::int64_t task = 0;
+    TaskSpec spec;
+    double sigma = 0.0, pi = 0.0; // the recorded means, which a rerun must reproduce
+};
+
 // What a fill would do, found without writing anything.
 struct CorrelationFillPlan {
     std::vector<std::pair<std::int64_t, double>> fills; // task id, correlation
+    std::vector<RerunCandidate> rerunnable;             // the no_file and not_final ones
     std::int64_t without = 0;                           // finished results that lack it
     std::int64_t no_file = 0;        // no run file (another machine's, or deleted)
     std::int64_t unusable = 0;       // unreadable, another task's, or in no campaign

@@ -52,7 +52,8 @@ target_compile_definitions(store_tests PRIVATE
     JAMSWEEP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/store/data")
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(sweep_tests sweep/TaskIdentityTest.cpp sweep/TaskRunnerTest.cpp sweep/ResumeTest.cpp)
+add_executable(sweep_tests sweep/TaskIdentityTest.cpp sweep/TaskRunnerTest.cpp sweep/ResumeTest.cpp
+    sweep/CorrelationRerunTest.cpp)
 target_link_libraries(sweep_tests PRIVATE jamsweep_sweep GTest::gtest_main)
 target_compile_definitions(sweep_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
 add_dependencies(sweep_tests jamsweep)

@@ -558,6 +558,112 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
 // The use it is for: a database recorded before schema 6, with its run files. Made here from the
 // small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
 // back every run's own value, and migrates the file to 6.
+// The run files of another machine are gone: --rerun runs the tasks again to write them (without
+// the lock: a campaign may be running on the database), and the fill takes the correlation only
+// from a rerun that reproduced the recorded result bit for bit, so it is the run's own.
+TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItReproduces) {
+    const fs::path d = freshDir("fill-rerun");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    const std::string db = (d / "c.sqlite").string();
+    std::vector<std::pair<double, double>> kept; // rho, friction_err
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        auto st = store.database().prepare(
+            "SELECT sigma_pi_corr, friction_err FROM task_results ORDER BY task_id");
+        while (st.step())
+            kept.emplace_back(st.getDouble(0), st.getDouble(1));
+        // Task 2's recorded Sigma as another build might have left it: no rerun reproduces it.
+        store.database().exec(
+            "UPDATE task_results SET sigma_pi_corr = NULL, friction_err = 0.5 * friction_err;"
+            "UPDATE task_results SET sigma = sigma * (1 + 1e-12) WHERE task_id = 2");
+    }
+    ASSERT_EQ(kept.size(), 4u);
+    auto runFiles = [&] {
+        std::error_code ec;
+        int n = 0;
+        for (const auto& e : fs::directory_iterator(d / "c.runs", ec))
+            n += e.path().extension() == ".h5";
+        return n;
+    };
+    auto nullCount = [&] {
+        jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+        auto st =
+            ro.database().prepare("SELECT count(*) FROM task_results WHERE sigma_pi_corr IS NULL");
+        EXPECT_TRUE(st.step());
+        return st.getInt(0);
+    };
+    // Bad input: the rerun options without --rerun.
+    const Outcome bad = sh("fill-correlations " + db + " --gamma-min 0.01");
+    EXPECT_EQ(bad.exit_code, 2) << bad.out;
+    EXPECT_EQ(lines(bad.out), 1) << bad.out;
+    // A dry run lists the four (no run file at all) and runs and writes nothing; --gamma-min above
+    // 0.02 leaves the two at 0.05.
+    const Outcome dry = sh("fill-correlations --rerun --dry-run " + db);
+    ASSERT_EQ(dry.exit_code, 0) << dry.out;
+    EXPECT_NE(dry.out.find("4 results without a Sigma-Pi correlation have no run file holding "
+                           "them; would rerun 4"),
+              std::string::npos)
+        << dry.out;
+    const Outcome fast = sh("fill-correlations --rerun --dry-run --gamma-min 0.03 " + db);
+    EXPECT_NE(fast.out.find("would rerun 2"), std::string::npos) << fast.out;
+    EXPECT_EQ(runFiles(), 0);
+    EXPECT_EQ(nullCount(), 4);
+    {
+        // A campaign running on it: the reruns run and write their files, the fill is refused
+        // (exit 4, saying how to finish), and the database is unchanged.
+        auto lock = jamsweep::ResultStore::lockForWriting(d / "c.sqlite");
+        const Outcome busy = sh("fill-correlations --rerun --threads 2 " + db);
+        EXPECT_EQ(busy.exit_code, 4) << busy.out;
+        EXPECT_EQ(std::regex_search(busy.out, std::regex("reproduced the recorded result")), true)
+            << busy.out;
+        std::ptrdiff_t same = 0, differs = 0;
+        const std::regex outcome("rerun linear [^:]*: ([A-Za-z ]*[A-Za-z])");
+        for (std::sregex_iterator it(busy.out.begin(), busy.out.end(), outcome), end; it != end;
+             ++it)
+            (((*it)[1] == "reproduced the recorded result") ? same : differs) += 1;
+        EXPECT_EQ(same, 3) << busy.out;
+        EXPECT_EQ(differs, 1) << busy.out;
+        EXPECT_NE(busy.out.find("DID NOT reproduce the recorded result"), std::string::npos);
+        EXPECT_NE(busy.out.find("fill them in with `jamsweep fill-correlations`"),
+                  std::string::npos)
+            << busy.out;
+        EXPECT_EQ(runFiles(), 4);
+        EXPECT_EQ(nullCount(), 4);
+    }
+    // Free again: the plain fill takes the three reproduced ones, bit for bit what the runs
+    // recorded, with their friction errors; task 2's new file does not hold its recorded result.
+    const Outcome o = sh("fill-correlations " + db);
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_NE(o.out.find("3 of 4 results without a Sigma-Pi correlation filled from their run "
+                         "files (0 without a run file, 0 unusable, 1 not holding the recorded "
+                         "result, 0 whose samples did not reproduce the run, 0 with too few "
+                         "blocks for one)"),
+              std::string::npos)
+        << o.out;
+    jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+    auto st = ro.database().prepare(
+        "SELECT sigma_pi_corr, friction_err FROM task_results ORDER BY task_id");
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+        ASSERT_TRUE(st.step());
+        if (k == 1) {
+            EXPECT_TRUE(st.isNull(0));
+            EXPECT_EQ(st.getDouble(1), 0.5 * kept[k].second) << "untouched";
+        } else {
+            EXPECT_EQ(st.getDouble(0), kept[k].first) << "task " << k + 1;
+            EXPECT_EQ(st.getDouble(1), kept[k].second) << "task " << k + 1;
+        }
+    }
+    // Nothing left to rerun but task 2, whose rerun is already complete: a second rerun only
+    // finds its file final and says again that it differs.
+    const Outcome again = sh("fill-correlations --rerun " + db);
+    ASSERT_EQ(again.exit_code, 0) << again.out;
+    EXPECT_NE(again.out.find("1 results without a Sigma-Pi correlation have no run file holding "
+                             "them; rerunning 1"),
+              std::string::npos)
+        << again.out;
+    EXPECT_NE(again.out.find("DID NOT reproduce"), std::string::npos) << again.out;
+}
+
 TEST(FillCorrelationsCommand, FillsASchema5DatabaseAndMigratesIt) {
     const fs::path d = freshDir("fill-v5");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");

@@ -1,0 +1,72 @@
+#include "sweep/CorrelationRerun.hpp"
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <mutex>
+
+#include "engine/Error.hpp"
+
+namespace jamsweep {
+
+std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates, double gamma_min,
+                                         double max_cost) {
+    std::erase_if(candidates, [&](const RerunCandidate& c) {
+        return !(c.spec.config.shear_rate >= gamma_min);
+    });
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const RerunCandidate& a, const RerunCandidate& b) { return a.spec.cost < b.spec.cost; });
+    if (max_cost <= 0.0) return candidates;
+    std::vector<RerunCandidate> out;
+    double left = max_cost;
+    for (RerunCandidate& c : candidates)
+        if (c.spec.cost <= left) left -= c.spec.cost, out.push_back(std::move(c));
+    return out;
+}
+
+std::vector<RerunOutcome>
+rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::path& runs_dir,
+           int threads, const TaskRunOptions& options,
+           const std::function<void(const RerunCandidate&, const RerunOutcome&)>& done) {
+    if (threads < 1) throw Error(ErrorCode::InvalidInput, "threads must be at least 1");
+    std::vector<RerunOutcome> out(reruns.size());
+    std::mutex report;
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        // One task per rerun, cheapest first as given: grain 1 and the simple partitioner.
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, reruns.size(), 1),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+                for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                    const RerunCandidate& c = reruns[i];
+                    RerunOutcome& o = out[i];
+                    o.task = c.task;
+                    if (options.stop && options.stop->load()) {
+                        o.kind = RerunOutcome::Kind::Interrupted;
+                    } else {
+                        const TaskOutcome t = runTask(c.spec, runs_dir / c.spec.run_file, options);
+                        o.wall_s = t.wall_s;
+                        if (t.kind == TaskOutcome::Kind::Interrupted) {
+                            o.kind = RerunOutcome::Kind::Interrupted;
+                        } else if (t.kind == TaskOutcome::Kind::Failed) {
+                            o.kind = RerunOutcome::Kind::Failed;
+                            o.error = t.error;
+                        } else {
+                            const bool same =
+                                t.result[kSigma].mean == c.sigma && t.result[kPi].mean == c.pi;
+                            o.kind =
+                                same ? RerunOutcome::Kind::Reproduced : RerunOutcome::Kind::Differs;
+                        }
+                    }
+                    const std::lock_guard<std::mutex> lock(report);
+                    if (done) done(c, o);
+                }
+            },
+            tbb::simple_partitioner());
+    });
+    return out;
+}
+
+} // namespace jamsweep
