@@ -1,9 +1,10 @@
 #include "sweep/CorrelationRerun.hpp"
 
-#include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <mutex>
 
 #include "engine/Error.hpp"
@@ -21,8 +22,11 @@ std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
     if (max_cost <= 0.0) return candidates;
     std::vector<RerunCandidate> out;
     double left = max_cost;
-    for (RerunCandidate& c : candidates)
-        if (c.spec.cost <= left) left -= c.spec.cost, out.push_back(std::move(c));
+    for (RerunCandidate& c : candidates) {
+        if (c.spec.cost > left) break; // the rest cost more still
+        left -= c.spec.cost;
+        out.push_back(std::move(c));
+    }
     return out;
 }
 
@@ -33,38 +37,40 @@ rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::pat
     if (threads < 1) throw Error(ErrorCode::InvalidInput, "threads must be at least 1");
     std::vector<RerunOutcome> out(reruns.size());
     std::mutex report;
+    // `threads` workers, each taking the next rerun in the order given (cheapest first), so that
+    // a run cut short has done the cheap ones: a shared counter, not parallel_for's halving.
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+        for (std::size_t i = next++; i < reruns.size(); i = next++) {
+            const RerunCandidate& c = reruns[i];
+            RerunOutcome& o = out[i];
+            o.task = c.task;
+            if (options.stop && options.stop->load()) {
+                o.kind = RerunOutcome::Kind::Interrupted;
+            } else {
+                const TaskOutcome t = runTask(c.spec, runs_dir / c.spec.run_file, options);
+                o.wall_s = t.wall_s;
+                if (t.kind == TaskOutcome::Kind::Interrupted) {
+                    o.kind = RerunOutcome::Kind::Interrupted;
+                } else if (t.kind == TaskOutcome::Kind::Failed) {
+                    o.kind = RerunOutcome::Kind::Failed;
+                    o.error = t.error;
+                } else {
+                    const bool same =
+                        t.result[kSigma].mean == c.sigma && t.result[kPi].mean == c.pi;
+                    o.kind = same ? RerunOutcome::Kind::Reproduced : RerunOutcome::Kind::Differs;
+                }
+            }
+            const std::lock_guard<std::mutex> lock(report);
+            if (done) done(c, o);
+        }
+    };
     tbb::task_arena arena(threads);
     arena.execute([&] {
-        // One task per rerun, cheapest first as given: grain 1 and the simple partitioner.
-        tbb::parallel_for(
-            tbb::blocked_range<std::size_t>(0, reruns.size(), 1),
-            [&](const tbb::blocked_range<std::size_t>& range) {
-                for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                    const RerunCandidate& c = reruns[i];
-                    RerunOutcome& o = out[i];
-                    o.task = c.task;
-                    if (options.stop && options.stop->load()) {
-                        o.kind = RerunOutcome::Kind::Interrupted;
-                    } else {
-                        const TaskOutcome t = runTask(c.spec, runs_dir / c.spec.run_file, options);
-                        o.wall_s = t.wall_s;
-                        if (t.kind == TaskOutcome::Kind::Interrupted) {
-                            o.kind = RerunOutcome::Kind::Interrupted;
-                        } else if (t.kind == TaskOutcome::Kind::Failed) {
-                            o.kind = RerunOutcome::Kind::Failed;
-                            o.error = t.error;
-                        } else {
-                            const bool same =
-                                t.result[kSigma].mean == c.sigma && t.result[kPi].mean == c.pi;
-                            o.kind =
-                                same ? RerunOutcome::Kind::Reproduced : RerunOutcome::Kind::Differs;
-                        }
-                    }
-                    const std::lock_guard<std::mutex> lock(report);
-                    if (done) done(c, o);
-                }
-            },
-            tbb::simple_partitioner());
+        tbb::task_group group;
+        for (int k = 0; k < threads; ++k)
+            group.run(work);
+        group.wait();
     });
     return out;
 }

@@ -28,15 +28,15 @@ struct RerunOutcome {
     double wall_s = 0.0;
 };
 
-// The candidates at Gamma >= gamma_min, cheapest first, as many as fit in max_cost
-// particle-steps (all with max_cost <= 0); a candidate too dear for what is left is skipped and
-// a cheaper one after it may still fit.
+// The candidates at Gamma >= gamma_min, cheapest first, while they fit in max_cost particle-steps
+// (all with max_cost <= 0).
 std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates, double gamma_min,
                                          double max_cost);
 
 // Reruns them, `threads` at a time, into runs_dir/<run file> (resuming an interrupted rerun's
-// checkpoint), and calls done() from the worker that finished each (serialised). Stops early when
-// options.stop is set; the unfinished ones come back Interrupted, their checkpoints kept.
+// checkpoint), each worker taking the next in the order given, and calls done() from the worker
+// that finished each (serialised). Stops early when options.stop is set; the unfinished ones come
+// back Interrupted, their checkpoints kept.
 std::vector<RerunOutcome>
 rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::path& runs_dir,
            int threads, const TaskRunOptions& options,

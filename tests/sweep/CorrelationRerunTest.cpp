@@ -32,7 +32,7 @@ TEST(CorrelationRerun, SelectsAboveTheGammaFloorCheapestFirstWithinTheBudget) {
     EXPECT_EQ(tasks(selectReruns(all, 0.0, 0.0)), (std::vector<std::int64_t>{3, 2, 5, 1, 4}))
         << "no limit: all, cheapest first, ties in their order";
     EXPECT_EQ(tasks(selectReruns(all, 1e-3, 0.0)), (std::vector<std::int64_t>{3, 2, 5}));
-    // 8.4 fits 3, 2 and 5 exactly; 40 does not fit what is left, and nothing cheaper follows.
+    // 8.4 fits 3, 2 and 5 exactly; 40 does not fit what is left, nor anything after it.
     EXPECT_EQ(tasks(selectReruns(all, 0.0, 8.4)), (std::vector<std::int64_t>{3, 2, 5}));
     // 41: 3 and 2 (4.4), then 5 (8.4); 1 (40) does not fit the 32.6 left.
     EXPECT_EQ(tasks(selectReruns(all, 0.0, 41.0)), (std::vector<std::int64_t>{3, 2, 5}));
