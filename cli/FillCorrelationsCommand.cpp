@@ -24,11 +24,21 @@ namespace jamsweep::cli {
 namespace {
 
 // The fill itself: every lock first (a database that a campaign is running refuses the lot,
-// unchanged), then each database's plan, written when there is something to write.
-void fillDatabases(const std::vector<std::filesystem::path>& paths) {
+// unchanged; after reruns, saying how to finish), then each database's plan, written when there
+// is something to write.
+void fillDatabases(const std::vector<std::filesystem::path>& paths, bool after_reruns) {
     std::vector<std::unique_ptr<ProcessLock>> locks;
-    for (const std::filesystem::path& p : paths)
-        locks.push_back(ResultStore::lockForWriting(p));
+    for (const std::filesystem::path& p : paths) {
+        try {
+            locks.push_back(ResultStore::lockForWriting(p));
+        } catch (const Error&) {
+            if (after_reruns)
+                std::fprintf(stderr, "jamsweep: the reruns' run files are written; fill them in "
+                                     "with `jamsweep fill-correlations` once the database is "
+                                     "free\n");
+            throw;
+        }
+    }
     for (std::size_t k = 0; k < paths.size(); ++k) {
         CorrelationFillPlan plan;
         std::int64_t version = 0;
@@ -80,14 +90,25 @@ std::string describe(const TaskSpec& spec) {
     return text;
 }
 
-// Reruns, database by database, the results without a correlation whose run files are gone;
-// false if a stop signal cut them short. Needs no lock: it writes run files of finished tasks only.
-bool rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunArguments& a) {
-    const std::atomic<bool>& stop = installStopHandlers();
+struct RerunTally {
+    bool stopped = false;
+    std::size_t failed = 0;
+};
+
+// Reruns, database by database, the results without a correlation whose run files are gone,
+// holding each database's rerun lock (not its campaign lock: it writes run files of finished tasks
+// only, and renames one into place only when it reproduced the recorded result).
+RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunArguments& a) {
+    RerunTally tally;
+    std::vector<std::unique_ptr<ProcessLock>> locks;
+    if (!a.dry_run)
+        for (const std::filesystem::path& p : paths)
+            locks.push_back(rerunLock(p));
+    const std::atomic<bool>* stop = a.dry_run ? nullptr : &installStopHandlers();
     TaskRunOptions options;
     options.checkpoint_interval_s = a.checkpoint_interval_s;
     options.code_version = JAMSWEEP_VERSION;
-    options.stop = &stop;
+    options.stop = stop;
     const int threads = a.threads > 0 ? a.threads : tbb::this_task_arena::max_concurrency();
     for (const std::filesystem::path& path : paths) {
         std::vector<RerunCandidate> all;
@@ -101,33 +122,54 @@ bool rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunAr
         double cost = 0.0;
         for (const RerunCandidate& c : chosen)
             cost += c.spec.cost;
+        const std::string budget =
+            a.max_cost > 0.0
+                ? ", at most " + analysis::numberText(a.max_cost, "%.3g") + " particle-steps"
+                : std::string();
         std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
                     "them; %s %zu (%.3g particle-steps, Gamma >= %.3g%s), cheapest first\n",
                     path.c_str(), all.size(), a.dry_run ? "would rerun" : "rerunning",
-                    chosen.size(), cost, a.gamma_min,
-                    a.max_cost > 0.0 ? (", at most " + analysis::numberText(a.max_cost, "%.3g") +
-                                        " particle-steps")
-                                           .c_str()
-                                     : "");
+                    chosen.size(), cost, a.gamma_min, budget.c_str());
         if (a.dry_run) {
             for (const RerunCandidate& c : chosen)
                 std::printf("  %s (%.3g particle-steps)\n", describe(c.spec).c_str(), c.spec.cost);
             continue;
         }
         std::fflush(stdout);
-        const auto done = [](const RerunCandidate& c, const RerunOutcome& o) {
-            static constexpr const char* kWhat[] = {
-                "reproduced the recorded result", "DID NOT reproduce the recorded result", "failed",
-                "interrupted (its checkpoint is kept)"};
-            std::printf("  rerun %s: %s%s%s (%.0f s)\n", describe(c.spec).c_str(),
-                        kWhat[static_cast<int>(o.kind)], o.error.empty() ? "" : ": ",
-                        o.error.c_str(), o.wall_s);
+        const auto done = [&tally](const RerunCandidate& c, const RerunOutcome& o) {
+            const char* what = "";
+            switch (o.kind) {
+            case RerunOutcome::Kind::Reproduced:
+                what = "reproduced the recorded result";
+                break;
+            case RerunOutcome::Kind::Differs:
+                what = "DID NOT reproduce the recorded result (nothing kept)";
+                break;
+            case RerunOutcome::Kind::Failed:
+                what = "failed";
+                ++tally.failed;
+                break;
+            case RerunOutcome::Kind::Interrupted:
+                what = "interrupted (its checkpoint is kept)";
+                break;
+            case RerunOutcome::Kind::NotStarted:
+                return; // stopped before it: said once, below
+            }
+            std::printf("  rerun %s: %s%s%s (%.0f s)\n", describe(c.spec).c_str(), what,
+                        o.error.empty() ? "" : ": ", o.error.c_str(), o.wall_s);
             std::fflush(stdout);
         };
+        if (stop && stop->load()) {
+            tally.stopped = true;
+            break;
+        }
         rerunTasks(chosen, runs, threads, options, done);
-        if (stop.load()) return false;
+        if (stop && stop->load()) {
+            tally.stopped = true;
+            break;
+        }
     }
-    return true;
+    return tally;
 }
 
 } // namespace
@@ -139,30 +181,33 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
         "fill-correlations",
         "Recompute the Sigma-Pi correlation of finished results that lack it from their run files");
     cmd->add_option("targets", *targets, "Campaign files (.toml) or databases")->required();
-    cmd->add_flag("--rerun", rerun->rerun,
-                  "First rerun the tasks whose run files are gone, to write them again (the "
-                  "engine is deterministic: only a rerun that reproduces the recorded result "
-                  "bit for bit fills anything); needs no lock, so it can run beside a campaign, "
-                  "but the fill that follows does");
+    CLI::Option* rerun_flag = cmd->add_flag(
+        "--rerun", rerun->rerun,
+        "First rerun the finished tasks whose run files are gone (or do not hold the result), to "
+        "write them again. A run is bitwise reproducible for a given build, and other builds and "
+        "machines often reproduce it: only a rerun that reproduces the recorded means and errors "
+        "bit for bit is kept and fills anything. The reruns need no campaign lock (they can run "
+        "beside a campaign; mind --threads), the fill that follows does");
     cmd->add_option("--gamma-min", rerun->gamma_min, "With --rerun: only tasks at Gamma >= this")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
     cmd->add_option("--max-particle-steps", rerun->max_cost,
                     "With --rerun: at most this many particle-steps of reruns, cheapest first")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--threads", rerun->threads, "With --rerun: reruns at a time (default: cores)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
+    cmd->add_option("--threads", rerun->threads,
+                    "With --rerun: reruns at a time (default: all cores; beside a running "
+                    "campaign, fewer)")
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
     cmd->add_option("--checkpoint-interval", rerun->checkpoint_interval_s,
                     "With --rerun: seconds between a rerun's checkpoints (default 120)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
     cmd->add_flag("--dry-run", rerun->dry_run,
-                  "With --rerun: list the reruns and their cost, and run or fill nothing");
+                  "With --rerun: list the reruns and their cost, and run or fill nothing")
+        ->needs(rerun_flag);
     cmd->callback([targets, rerun, &exit_code]() {
-        const bool rerun_given =
-            rerun->gamma_min > 0.0 || rerun->max_cost > 0.0 || rerun->threads > 0 || rerun->dry_run;
-        if (rerun_given && !rerun->rerun)
-            throw Error(ErrorCode::InvalidInput,
-                        "--gamma-min, --max-particle-steps, --threads and --dry-run go with "
-                        "--rerun");
         std::vector<std::filesystem::path> paths;
         for (const std::string& t : *targets)
             paths.push_back(resolveDatabase(t, ""));
@@ -170,25 +215,23 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
         // Each must be a jamsweep database already: refused before anything is created beside it.
         for (const std::filesystem::path& p : paths)
             ResultStore::openForReading(p);
-        if (rerun->rerun) {
-            if (!rerunMissing(paths, *rerun)) {
-                std::fprintf(stderr, "jamsweep: stopped; the reruns' checkpoints are kept, and "
-                                     "the same command continues them\n");
-                exit_code = 128 + (stopSignal() ? stopSignal() : 2);
-                return;
-            }
-            if (rerun->dry_run) return;
-            try {
-                fillDatabases(paths);
-            } catch (const Error&) {
-                std::fprintf(stderr, "jamsweep: the reruns' run files are written; fill them in "
-                                     "with `jamsweep fill-correlations` once the database is "
-                                     "free\n");
-                throw;
-            }
+        if (!rerun->rerun) {
+            fillDatabases(paths, false);
             return;
         }
-        fillDatabases(paths);
+        const RerunTally tally = rerunMissing(paths, *rerun);
+        if (tally.stopped) {
+            std::fprintf(stderr, "jamsweep: stopped; the reruns' checkpoints are kept, and the "
+                                 "same command continues them\n");
+            exit_code = 128 + (stopSignal() ? stopSignal() : 2);
+            return;
+        }
+        if (rerun->dry_run) return;
+        fillDatabases(paths, true);
+        if (tally.failed > 0) {
+            std::fprintf(stderr, "jamsweep: %zu rerun(s) failed (above)\n", tally.failed);
+            exit_code = static_cast<int>(ErrorCode::RunFailed);
+        }
     });
 }
 

@@ -400,12 +400,16 @@ std::int64_t ResultStore::addTask(std::int64_t campaign_id, const TaskSpec& spec
 std::vector<RecordedMeans> ResultStore::resultsWithoutCorrelation() {
     // Before schema 6 no result has one.
     auto st = m_db->prepare(
-        std::string("SELECT r.task_id, r.sigma, r.pi FROM task_results r JOIN tasks t ON t.id = "
-                    "r.task_id WHERE t.status = 'done'") +
+        std::string("SELECT r.task_id, r.sigma, r.pi, r.sigma_err, r.pi_err FROM task_results r "
+                    "JOIN tasks t ON t.id = r.task_id WHERE t.status = 'done'") +
         (m_schema_version >= 6 ? " AND r.sigma_pi_corr IS NULL" : "") + " ORDER BY r.task_id");
     std::vector<RecordedMeans> out;
-    while (st.step())
-        out.push_back({st.getInt(0), st.getDouble(1), st.getDouble(2)});
+    while (st.step()) {
+        RecordedMeans m{st.getInt(0), st.getDouble(1), st.getDouble(2), {}, {}};
+        if (!st.isNull(3)) m.sigma_err = st.getDouble(3);
+        if (!st.isNull(4)) m.pi_err = st.getDouble(4);
+        out.push_back(m);
+    }
     return out;
 }
 

@@ -45,6 +45,7 @@ struct TaskRow {
 struct RecordedMeans {
     std::int64_t task = 0;
     double sigma = 0.0, pi = 0.0;
+    std::optional<double> sigma_err, pi_err; // as recorded (NULL for a run too short for one)
 };
 
 struct StoredCampaign {

@@ -20,6 +20,14 @@ ReplayedCorrelation correlationFromSeries(const TimeSeries& series,
     return replayedCorrelation(sigma, pi, end.stats[kSigma], end.stats[kPi]);
 }
 
+bool holdsRecorded(const Estimate& sigma, const Estimate& pi, const RecordedMeans& recorded) {
+    const auto same = [](const Estimate& e, double mean, const std::optional<double>& error) {
+        return e.mean == mean && (!error || e.error == *error);
+    };
+    return same(sigma, recorded.sigma, recorded.sigma_err) &&
+           same(pi, recorded.pi, recorded.pi_err);
+}
+
 CorrelationFillPlan planCorrelationFill(ResultStore& store) {
     CorrelationFillPlan plan;
     const std::vector<RecordedMeans> results = store.resultsWithoutCorrelation();
@@ -41,7 +49,7 @@ CorrelationFillPlan planCorrelationFill(ResultStore& store) {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec)) {
             ++plan.no_file;
-            plan.rerunnable.push_back({result.task, spec, result.sigma, result.pi});
+            plan.rerunnable.push_back({result.task, spec, result});
             continue;
         }
         RunFileContents file;
@@ -57,16 +65,19 @@ CorrelationFillPlan planCorrelationFill(ResultStore& store) {
             continue;
         }
         // The file must hold the result the database recorded: the run's last step, and the
-        // same means of Sigma and Pi (a stale file of an earlier, partial attempt would not).
+        // same means and errors of Sigma and Pi (a stale file of an earlier, partial attempt
+        // would not, nor another build's whose error rule picks another blocking level).
         const std::uint64_t equil = equilibrationSteps(spec.config);
         const auto holdsResult = [&](const SimulationSnapshot& end) {
-            const auto &ls = end.stats[kSigma], &lp = end.stats[kPi];
-            return end.step == equil + productionSteps(spec.config) && !ls.empty() && !lp.empty() &&
-                   ls[0].mean == result.sigma && lp[0].mean == result.pi;
+            if (end.step != equil + productionSteps(spec.config)) return false;
+            BlockingAccumulator s, p;
+            s.restore(end.stats[kSigma]);
+            p.restore(end.stats[kPi]);
+            return holdsRecorded(s.estimate(), p.estimate(), result);
         };
         if (!file.checkpoint || !holdsResult(*file.checkpoint)) {
             ++plan.not_final;
-            plan.rerunnable.push_back({result.task, spec, result.sigma, result.pi});
+            plan.rerunnable.push_back({result.task, spec, result});
             continue;
         }
         const ReplayedCorrelation r = correlationFromSeries(file.series, equil, *file.checkpoint);

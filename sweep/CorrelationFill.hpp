@@ -21,18 +21,24 @@ namespace jamsweep {
 struct RerunCandidate {
     std::int64_t task = 0;
     TaskSpec spec;
-    double sigma = 0.0, pi = 0.0; // the recorded means, which a rerun must reproduce
+    RecordedMeans recorded; // the means and errors of Sigma and Pi a rerun must reproduce
 };
+
+// Whether a run's estimates of Sigma and Pi are, bit for bit, those the database recorded: the
+// means, and the errors where recorded (which the blocking level the correlation is taken at
+// goes with: a build with another error rule would reproduce the means but not these).
+bool holdsRecorded(const Estimate& sigma, const Estimate& pi, const RecordedMeans& recorded);
 
 // What a fill would do, found without writing anything.
 struct CorrelationFillPlan {
     std::vector<std::pair<std::int64_t, double>> fills; // task id, correlation
     std::vector<RerunCandidate> rerunnable;             // the no_file and not_final ones
     std::int64_t without = 0;                           // finished results that lack it
-    std::int64_t no_file = 0;        // no run file (another machine's, or deleted)
-    std::int64_t unusable = 0;       // unreadable, another task's, or in no campaign
-    std::int64_t not_final = 0;      // the file does not hold the recorded result (a partial run)
-    std::int64_t not_matching = 0;   // the replay did not reproduce the run's accumulators
+    std::int64_t no_file = 0;      // no run file (another machine's, or deleted)
+    std::int64_t unusable = 0;     // unreadable, another task's, or in no campaign
+    std::int64_t not_final = 0;    // the file does not hold the recorded result (a partial run, or
+                                   // another build's whose means or errors differ)
+    std::int64_t not_matching = 0; // the replay did not reproduce the run's accumulators
     std::int64_t no_correlation = 0; // reproduced, but too few blocks for a correlation
 };
 

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <memory>
 #include <mutex>
+#include <system_error>
 
 #include "engine/Error.hpp"
 
@@ -30,6 +32,14 @@ std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
     return out;
 }
 
+std::filesystem::path rerunPath(const std::filesystem::path& run_file) {
+    return run_file.string() + ".rerun";
+}
+
+std::unique_ptr<ProcessLock> rerunLock(const std::filesystem::path& database) {
+    return std::make_unique<ProcessLock>(database.string() + ".rerun");
+}
+
 std::vector<RerunOutcome>
 rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::path& runs_dir,
            int threads, const TaskRunOptions& options,
@@ -46,19 +56,30 @@ rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::pat
             RerunOutcome& o = out[i];
             o.task = c.task;
             if (options.stop && options.stop->load()) {
-                o.kind = RerunOutcome::Kind::Interrupted;
+                o.kind = RerunOutcome::Kind::NotStarted;
             } else {
-                const TaskOutcome t = runTask(c.spec, runs_dir / c.spec.run_file, options);
+                const std::filesystem::path target = runs_dir / c.spec.run_file;
+                const std::filesystem::path side = rerunPath(target);
+                const TaskOutcome t = runTask(c.spec, side, options);
                 o.wall_s = t.wall_s;
+                std::error_code ec;
                 if (t.kind == TaskOutcome::Kind::Interrupted) {
                     o.kind = RerunOutcome::Kind::Interrupted;
                 } else if (t.kind == TaskOutcome::Kind::Failed) {
                     o.kind = RerunOutcome::Kind::Failed;
                     o.error = t.error;
+                    std::filesystem::remove(side, ec);
+                } else if (!holdsRecorded(t.result[kSigma], t.result[kPi], c.recorded)) {
+                    o.kind = RerunOutcome::Kind::Differs;
+                    std::filesystem::remove(side, ec);
                 } else {
-                    const bool same =
-                        t.result[kSigma].mean == c.sigma && t.result[kPi].mean == c.pi;
-                    o.kind = same ? RerunOutcome::Kind::Reproduced : RerunOutcome::Kind::Differs;
+                    std::filesystem::rename(side, target, ec);
+                    if (ec) {
+                        o.kind = RerunOutcome::Kind::Failed;
+                        o.error = "cannot rename " + side.string() + ": " + ec.message();
+                    } else {
+                        o.kind = RerunOutcome::Kind::Reproduced;
+                    }
                 }
             }
             const std::lock_guard<std::mutex> lock(report);

@@ -13,9 +13,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "store/ProcessLock.hpp"
 #include "sweep/CorrelationFill.hpp"
 #include "sweep/TaskRunner.hpp"
 
@@ -23,23 +25,40 @@ namespace jamsweep {
 
 struct RerunOutcome {
     std::int64_t task = 0;
-    enum class Kind { Reproduced, Differs, Failed, Interrupted } kind = Kind::Failed;
+    // Reproduced: its file is now <run file>; Differs and Failed: nothing is left of it;
+    // Interrupted: its checkpoint is kept in <run file>.rerun; NotStarted: stopped before it.
+    enum class Kind {
+        Reproduced,
+        Differs,
+        Failed,
+        Interrupted,
+        NotStarted
+    } kind = Kind::NotStarted;
     std::string error; // Failed: why
     double wall_s = 0.0;
 };
+
+// The name a rerun writes until it has reproduced the result: <run file>.rerun.
+std::filesystem::path rerunPath(const std::filesystem::path& run_file);
 
 // The candidates at Gamma >= gamma_min, cheapest first, while they fit in max_cost particle-steps
 // (all with max_cost <= 0).
 std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates, double gamma_min,
                                          double max_cost);
 
-// Reruns them, `threads` at a time, into runs_dir/<run file> (resuming an interrupted rerun's
-// checkpoint), each worker taking the next in the order given, and calls done() from the worker
-// that finished each (serialised). Stops early when options.stop is set; the unfinished ones come
-// back Interrupted, their checkpoints kept.
+// Reruns them, `threads` at a time, each worker taking the next in the order given, and calls
+// done() from the worker that finished each (serialised). A rerun writes runs_dir/<run file>.rerun
+// (continuing an interrupted rerun's checkpoint there) and renames it over <run file> only when
+// it reproduced the recorded means and errors bit for bit: so <run file> of a finished task is
+// always the run the database holds, whatever reads it. Stops early when options.stop is set.
+// The caller holds the rerun lock (rerunLock), so that two reruns of one database do not meet.
 std::vector<RerunOutcome>
 rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::path& runs_dir,
            int threads, const TaskRunOptions& options,
            const std::function<void(const RerunCandidate&, const RerunOutcome&)>& done);
+
+// The lock of a database's reruns: an exclusive flock on "<db>.rerun.lock", which the campaign's
+// own lock ("<db>.lock") does not touch. Throws Error(Storage) when another process holds it.
+std::unique_ptr<ProcessLock> rerunLock(const std::filesystem::path& database);
 
 } // namespace jamsweep

@@ -83,7 +83,8 @@ TaskOutcome runTask(const TaskSpec& spec, const std::filesystem::path& run_file,
         TimeSeries series;
         std::error_code ec;
         // A process killed while writing leaves "<file>.tmp.<pid>"; only this task writes here (the
-        // database lock keeps other processes out), so any such file is stale.
+        // database lock keeps other campaign processes out, and a rerun of a finished task writes
+        // "<file>.rerun" under the database's rerun lock), so any such file is stale.
         const std::string stale_prefix = run_file.filename().string() + ".tmp.";
         if (std::filesystem::is_directory(run_file.parent_path(), ec))
             for (const auto& entry :

@@ -19,7 +19,7 @@ gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests cli/SimulateCommandTest.cpp cli/CampaignCommandsTest.cpp
     cli/SlurmCommandTest.cpp)
-target_link_libraries(cli_tests PRIVATE jamsweep_store GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE jamsweep_sweep GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
 if(JAMSWEEP_HAVE_MPI)
     target_compile_definitions(cli_tests PRIVATE JAMSWEEP_TEST_HAVE_MPI)

@@ -14,6 +14,7 @@
 #include "RunBinary.hpp"
 #include "store/ResultStore.hpp"
 #include "store/RunFile.hpp"
+#include "sweep/CorrelationRerun.hpp"
 
 namespace fs = std::filesystem;
 
@@ -555,9 +556,6 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
     EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
 }
 
-// The use it is for: a database recorded before schema 6, with its run files. Made here from the
-// small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
-// back every run's own value, and migrates the file to 6.
 // The run files of another machine are gone: --rerun runs the tasks again to write them (without
 // the lock: a campaign may be running on the database), and the fill takes the correlation only
 // from a rerun that reproduced the recorded result bit for bit, so it is the run's own.
@@ -593,11 +591,14 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
         return st.getInt(0);
     };
     // Bad input: the rerun options without --rerun.
-    const Outcome bad = sh("fill-correlations " + db + " --gamma-min 0.01");
-    EXPECT_EQ(bad.exit_code, 2) << bad.out;
-    EXPECT_EQ(lines(bad.out), 1) << bad.out;
+    for (const char* option : {"--gamma-min 0.01", "--checkpoint-interval 30", "--dry-run"}) {
+        const Outcome bad = sh("fill-correlations " + db + " " + option);
+        EXPECT_EQ(bad.exit_code, 2) << option << ": " << bad.out;
+        EXPECT_EQ(lines(bad.out), 1) << bad.out;
+    }
     // A dry run lists the four (no run file at all) and runs and writes nothing; --gamma-min above
     // 0.02 leaves the two at 0.05.
+    const std::string before = jamsweep::test::slurp(d / "c.sqlite");
     const Outcome dry = sh("fill-correlations --rerun --dry-run " + db);
     ASSERT_EQ(dry.exit_code, 0) << dry.out;
     EXPECT_NE(dry.out.find("4 results without a Sigma-Pi correlation have no run file holding "
@@ -606,16 +607,23 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
         << dry.out;
     const Outcome fast = sh("fill-correlations --rerun --dry-run --gamma-min 0.03 " + db);
     EXPECT_NE(fast.out.find("would rerun 2"), std::string::npos) << fast.out;
-    EXPECT_EQ(runFiles(), 0);
-    EXPECT_EQ(nullCount(), 4);
+    EXPECT_FALSE(fs::exists(d / "c.runs"));
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
     {
-        // A campaign running on it: the reruns run and write their files, the fill is refused
-        // (exit 4, saying how to finish), and the database is unchanged.
+        // Another rerun of the same database: refused before anything runs.
+        auto other = jamsweep::rerunLock(d / "c.sqlite");
+        const Outcome twice = sh("fill-correlations --rerun " + db);
+        EXPECT_EQ(twice.exit_code, 4) << twice.out;
+        EXPECT_EQ(lines(twice.out), 1) << twice.out;
+        EXPECT_FALSE(fs::exists(d / "c.runs"));
+    }
+    {
+        // A campaign running on it: the reruns run, the three that reproduce the result are put
+        // in place and the other is dropped, the fill is refused (exit 4, saying how to finish),
+        // and the database is unchanged.
         auto lock = jamsweep::ResultStore::lockForWriting(d / "c.sqlite");
         const Outcome busy = sh("fill-correlations --rerun --threads 2 " + db);
         EXPECT_EQ(busy.exit_code, 4) << busy.out;
-        EXPECT_EQ(std::regex_search(busy.out, std::regex("reproduced the recorded result")), true)
-            << busy.out;
         std::ptrdiff_t same = 0, differs = 0;
         const std::regex outcome("rerun linear [^:]*: ([A-Za-z ]*[A-Za-z])");
         for (std::sregex_iterator it(busy.out.begin(), busy.out.end(), outcome), end; it != end;
@@ -627,7 +635,9 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
         EXPECT_NE(busy.out.find("fill them in with `jamsweep fill-correlations`"),
                   std::string::npos)
             << busy.out;
-        EXPECT_EQ(runFiles(), 4);
+        EXPECT_EQ(runFiles(), 3);
+        for (const auto& e : fs::directory_iterator(d / "c.runs"))
+            EXPECT_EQ(e.path().extension(), ".h5") << "no side file left: " << e.path();
         EXPECT_EQ(nullCount(), 4);
     }
     // Free again: the plain fill takes the three reproduced ones, bit for bit what the runs
@@ -635,7 +645,7 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
     const Outcome o = sh("fill-correlations " + db);
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_NE(o.out.find("3 of 4 results without a Sigma-Pi correlation filled from their run "
-                         "files (0 without a run file, 0 unusable, 1 not holding the recorded "
+                         "files (1 without a run file, 0 unusable, 0 not holding the recorded "
                          "result, 0 whose samples did not reproduce the run, 0 with too few "
                          "blocks for one)"),
               std::string::npos)
@@ -653,8 +663,7 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
             EXPECT_EQ(st.getDouble(1), kept[k].second) << "task " << k + 1;
         }
     }
-    // Nothing left to rerun but task 2, whose rerun is already complete: a second rerun only
-    // finds its file final and says again that it differs.
+    // Nothing left to rerun but task 2, which differs again.
     const Outcome again = sh("fill-correlations --rerun " + db);
     ASSERT_EQ(again.exit_code, 0) << again.out;
     EXPECT_NE(again.out.find("1 results without a Sigma-Pi correlation have no run file holding "
@@ -664,6 +673,9 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
     EXPECT_NE(again.out.find("DID NOT reproduce"), std::string::npos) << again.out;
 }
 
+// The use it is for: a database recorded before schema 6, with its run files. Made here from the
+// small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
+// back every run's own value, and migrates the file to 6.
 TEST(FillCorrelationsCommand, FillsASchema5DatabaseAndMigratesIt) {
     const fs::path d = freshDir("fill-v5");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");

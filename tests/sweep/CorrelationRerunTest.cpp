@@ -1,10 +1,18 @@
-// Which reruns fill-correlations --rerun picks: the Gamma floor, cheapest first, and the budget.
+// Which reruns fill-correlations --rerun picks (the Gamma floor, cheapest first, the budget), and
+// how it runs them: in that order, aside until reproduced, resumable.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
 
 #include "engine/Error.hpp"
 #include "sweep/CorrelationRerun.hpp"
+#include "sweep/TaskIdentity.hpp"
 
 using namespace jamsweep;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -43,4 +51,113 @@ TEST(CorrelationRerun, SelectsAboveTheGammaFloorCheapestFirstWithinTheBudget) {
 
 TEST(CorrelationRerun, ThreadsBelowOneAreRefused) {
     EXPECT_THROW(rerunTasks({}, "/nonexistent", 0, TaskRunOptions{}, nullptr), Error);
+}
+
+namespace {
+
+// A task of a fraction of a second: N = 64 at nu = 0.6, Gamma = 0.01.
+TaskSpec tinyTask(std::uint64_t seed, double production_strain) {
+    TaskSpec spec;
+    SimulationConfig& c = spec.config;
+    c.n = 64;
+    c.nu = 0.6;
+    c.shear_rate = 1e-2;
+    c.seed = seed;
+    c.equilibrate_strain = 0.5;
+    c.production_strain = production_strain;
+    c.dt = effectiveTimeStep(c);
+    const TaskIdentity id = taskIdentity(c);
+    spec.key = id.key;
+    spec.hash = id.hash;
+    spec.run_file = id.hash + ".h5";
+    spec.cost = static_cast<double>(c.n) * (c.equilibrate_strain + c.production_strain) /
+                (c.shear_rate * *c.dt);
+    return spec;
+}
+
+// The candidate as a database would hold it: the task run once elsewhere, its result recorded.
+RerunCandidate recorded(const TaskSpec& spec, const fs::path& dir, std::int64_t task) {
+    const TaskOutcome first = runTask(spec, dir / ("first-" + spec.run_file), {});
+    EXPECT_EQ(first.kind, TaskOutcome::Kind::Done) << first.error;
+    RerunCandidate c;
+    c.task = task;
+    c.spec = spec;
+    c.recorded = {task, first.result[kSigma].mean, first.result[kPi].mean,
+                  first.result[kSigma].error, first.result[kPi].error};
+    fs::remove(dir / ("first-" + spec.run_file));
+    return c;
+}
+
+fs::path freshDir(const std::string& name) {
+    const fs::path d =
+        fs::temp_directory_path() / ("jamsweep-rerun-" + name + "-" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+} // namespace
+
+TEST(CorrelationRerun, AnInterruptedRerunKeepsItsCheckpointAsideAndTheNextOneFinishesIt) {
+    const fs::path d = freshDir("resume");
+    const RerunCandidate c = recorded(tinyTask(1, 10.0), d, 1); // three chunks of steps
+    std::atomic<bool> stop{false};
+    TaskRunOptions options;
+    options.checkpoint_interval_s = 0.0; // a checkpoint at every chunk
+    options.stop = &stop;
+    options.progress = [&](double, double) { stop = true; }; // stop after the first chunk
+    auto out = rerunTasks({c}, d, 1, options, nullptr);
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(out[0].kind, RerunOutcome::Kind::Interrupted);
+    EXPECT_TRUE(fs::exists(rerunPath(d / c.spec.run_file)));
+    EXPECT_FALSE(fs::exists(d / c.spec.run_file)) << "only a reproduced run takes the name";
+    stop = false;
+    options.progress = nullptr;
+    out = rerunTasks({c}, d, 1, options, nullptr);
+    EXPECT_EQ(out[0].kind, RerunOutcome::Kind::Reproduced);
+    EXPECT_FALSE(fs::exists(rerunPath(d / c.spec.run_file)));
+    const RunFileContents file = RunFile::read(d / c.spec.run_file);
+    ASSERT_TRUE(file.checkpoint.has_value());
+    EXPECT_EQ(file.checkpoint->stats[kSigma][0].mean, c.recorded.sigma);
+    fs::remove_all(d);
+}
+
+TEST(CorrelationRerun, ARerunThatDiffersLeavesNothing) {
+    const fs::path d = freshDir("differs");
+    RerunCandidate c = recorded(tinyTask(2, 1.0), d, 1);
+    RerunCandidate other_error = c;
+    c.recorded.sigma = std::nextafter(c.recorded.sigma, 1.0);         // one ulp off
+    other_error.recorded.pi_err = *other_error.recorded.pi_err * 1.5; // another error rule's
+    const auto out = rerunTasks({c}, d, 1, {}, nullptr);
+    EXPECT_EQ(out[0].kind, RerunOutcome::Kind::Differs);
+    EXPECT_FALSE(fs::exists(d / c.spec.run_file));
+    EXPECT_FALSE(fs::exists(rerunPath(d / c.spec.run_file)));
+    EXPECT_EQ(rerunTasks({other_error}, d, 1, {}, nullptr)[0].kind, RerunOutcome::Kind::Differs);
+    EXPECT_FALSE(fs::exists(d / c.spec.run_file));
+    fs::remove_all(d);
+}
+
+TEST(CorrelationRerun, WorkersTakeTheRerunsInTheOrderGiven) {
+    // Four reruns on two workers; the first to finish stops the lot. The workers took the first
+    // two, so the last two never start (had the range been halved, the second worker would have
+    // begun with the third).
+    const fs::path d = freshDir("order");
+    std::vector<RerunCandidate> reruns;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed)
+        reruns.push_back(recorded(tinyTask(seed, 3.0), d, static_cast<std::int64_t>(seed)));
+    std::atomic<bool> stop{false};
+    TaskRunOptions options;
+    options.stop = &stop;
+    std::vector<std::int64_t> reported;
+    const auto out =
+        rerunTasks(reruns, d, 2, options, [&](const RerunCandidate& c, const RerunOutcome&) {
+            reported.push_back(c.task);
+            stop = true;
+        });
+    ASSERT_EQ(out.size(), 4u);
+    EXPECT_EQ(out[2].kind, RerunOutcome::Kind::NotStarted);
+    EXPECT_EQ(out[3].kind, RerunOutcome::Kind::NotStarted);
+    EXPECT_NE(out[0].kind, RerunOutcome::Kind::NotStarted);
+    EXPECT_EQ(reported.size(), 4u) << "every rerun is reported, the ones not started too";
+    fs::remove_all(d);
 }
