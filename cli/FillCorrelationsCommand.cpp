@@ -159,11 +159,7 @@ RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const R
                         o.error.empty() ? "" : ": ", o.error.c_str(), o.wall_s);
             std::fflush(stdout);
         };
-        if (stop && stop->load()) {
-            tally.stopped = true;
-            break;
-        }
-        rerunTasks(chosen, runs, threads, options, done);
+        rerunTasks(chosen, runs, threads, options, done); // all NotStarted if already stopped
         if (stop && stop->load()) {
             tally.stopped = true;
             break;

@@ -1,14 +1,15 @@
 #pragma once
 // Reruns finished tasks whose results lack the Sigma-Pi correlation and whose run files are gone
-// (results of another machine, or from before schema 6), to write those files again. The engine is
-// deterministic, across machines and builds that leave its arithmetic alone, so a rerun of the
-// same task reproduces the recorded result bit for bit; planCorrelationFill then takes the
-// correlation only if the new file holds exactly the recorded means and its samples replay to its
-// accumulators. A rerun that reproduces nothing is reported and fills nothing.
+// (results of another machine, or from before schema 6), to write those files again. A run is
+// bitwise reproducible for a given build, and other builds and machines often reproduce it: so a
+// rerun is kept only if it reproduces the recorded means and errors of Sigma and Pi bit for bit,
+// and planCorrelationFill then checks the file again (its final step, the same estimates, and its
+// samples replaying to its accumulators) before it takes the correlation.
 //
 // It writes only the run files of finished tasks, which a campaign running on the same database
-// never touches, and reads the database only: so it needs no lock, and can run beside a campaign.
-// Filling the database afterwards (applyCorrelationFill) needs the lock.
+// never touches, and reads the database only: so it takes the database's rerun lock, not its
+// campaign lock, and can run beside a campaign. Filling the database afterwards
+// (applyCorrelationFill) needs the campaign lock.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>

@@ -556,6 +556,27 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
     EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
 }
 
+// A run file whose means are the recorded ones but whose error is not (another build's error rule,
+// which would pick another blocking level for the correlation too) is not taken.
+TEST(FillCorrelationsCommand, AFileWhoseErrorDiffersFromTheRecordedOneIsNotTaken) {
+    const fs::path d = freshDir("fill-error");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    fs::copy(smallCampaign() / "small.runs", d / "c.runs", fs::copy_options::recursive);
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        store.database().exec("UPDATE task_results SET sigma_pi_corr = NULL;"
+                              "UPDATE task_results SET pi_err = pi_err * (1 + 1e-12) "
+                              "WHERE task_id = 1");
+    }
+    const Outcome o = sh("fill-correlations " + (d / "c.sqlite").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_NE(o.out.find("3 of 4 results without a Sigma-Pi correlation filled from their run "
+                         "files (0 without a run file, 0 unusable, 1 not holding the recorded "
+                         "result,"),
+              std::string::npos)
+        << o.out;
+}
+
 // The run files of another machine are gone: --rerun runs the tasks again to write them (without
 // the lock: a campaign may be running on the database), and the fill takes the correlation only
 // from a rerun that reproduced the recorded result bit for bit, so it is the run's own.
