@@ -72,7 +72,8 @@ void fillDatabases(const std::vector<std::filesystem::path>& paths, bool after_r
 
 struct RerunArguments {
     bool rerun = false, dry_run = false;
-    double gamma_min = 0.0, max_cost = 0.0, checkpoint_interval_s = 120.0;
+    RerunSelection selection;
+    double checkpoint_interval_s = 120.0;
     int threads = 0;
 };
 
@@ -88,6 +89,30 @@ std::string describe(const TaskSpec& spec) {
                       std::string(lawName(c.law)).c_str(), c.nu, c.shear_rate,
                       static_cast<unsigned long long>(c.seed));
     return text;
+}
+
+// ", Gamma >= 0.0001, nu in [0.63, 0.645], at most 5e+10 particle-steps": the selection, for the
+// plan's line.
+std::string describe(const RerunSelection& s) {
+    std::string out;
+    const auto range = [&out](const char* name, const std::optional<double>& lo,
+                              const std::optional<double>& hi) {
+        char text[96];
+        if (lo && hi)
+            std::snprintf(text, sizeof text, ", %s in [%.4g, %.4g]", name, *lo, *hi);
+        else if (lo)
+            std::snprintf(text, sizeof text, ", %s >= %.4g", name, *lo);
+        else if (hi)
+            std::snprintf(text, sizeof text, ", %s <= %.4g", name, *hi);
+        else
+            return;
+        out += text;
+    };
+    range("Gamma", s.gamma_min, s.gamma_max);
+    range("nu", s.nu_min, s.nu_max);
+    if (s.max_cost > 0.0)
+        out += ", at most " + analysis::numberText(s.max_cost, "%.3g") + " particle-steps";
+    return out;
 }
 
 struct RerunTally {
@@ -118,18 +143,14 @@ RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const R
             runs = ro.runsDirectory();
             all = planCorrelationFill(ro).rerunnable;
         }
-        const std::vector<RerunCandidate> chosen = selectReruns(all, a.gamma_min, a.max_cost);
+        const std::vector<RerunCandidate> chosen = selectReruns(all, a.selection);
         double cost = 0.0;
         for (const RerunCandidate& c : chosen)
             cost += c.spec.cost;
-        const std::string budget =
-            a.max_cost > 0.0
-                ? ", at most " + analysis::numberText(a.max_cost, "%.3g") + " particle-steps"
-                : std::string();
         std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
-                    "them; %s %zu (%.3g particle-steps, Gamma >= %.3g%s), cheapest first\n",
+                    "them; %s %zu (%.3g particle-steps%s), cheapest first\n",
                     path.c_str(), all.size(), a.dry_run ? "would rerun" : "rerunning",
-                    chosen.size(), cost, a.gamma_min, budget.c_str());
+                    chosen.size(), cost, describe(a.selection).c_str());
         if (a.dry_run) {
             for (const RerunCandidate& c : chosen)
                 std::printf("  %s (%.3g particle-steps)\n", describe(c.spec).c_str(), c.spec.cost);
@@ -184,10 +205,25 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
         "machines often reproduce it: only a rerun that reproduces the recorded means and errors "
         "bit for bit is kept and fills anything. The reruns need no campaign lock (they can run "
         "beside a campaign; mind --threads), the fill that follows does");
-    cmd->add_option("--gamma-min", rerun->gamma_min, "With --rerun: only tasks at Gamma >= this")
+    cmd->add_option("--gamma-min", rerun->selection.gamma_min,
+                    "With --rerun: only tasks at Gamma >= this")
         ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
-    cmd->add_option("--max-particle-steps", rerun->max_cost,
+    cmd->add_option("--gamma-max", rerun->selection.gamma_max,
+                    "With --rerun: only tasks at Gamma <= this")
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
+    cmd->add_option("--nu-min", rerun->selection.nu_min,
+                    "With --rerun: only constant-volume tasks at nu >= this (constant-pressure "
+                    "tasks, whose nu is not set, are left out)")
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
+    cmd->add_option("--nu-max", rerun->selection.nu_max,
+                    "With --rerun: only constant-volume tasks at nu <= this (constant-pressure "
+                    "tasks are left out)")
+        ->check(CLI::PositiveNumber)
+        ->needs(rerun_flag);
+    cmd->add_option("--max-particle-steps", rerun->selection.max_cost,
                     "With --rerun: at most this many particle-steps of reruns, cheapest first")
         ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
@@ -211,6 +247,7 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
         // Each must be a jamsweep database already: refused before anything is created beside it.
         for (const std::filesystem::path& p : paths)
             ResultStore::openForReading(p);
+        selectReruns({}, rerun->selection); // an empty range: refused before anything is done
         if (!rerun->rerun) {
             fillDatabases(paths, false);
             return;

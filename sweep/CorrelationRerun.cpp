@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <system_error>
@@ -13,17 +14,37 @@
 
 namespace jamsweep {
 
-std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates, double gamma_min,
-                                         double max_cost) {
-    std::erase_if(candidates, [&](const RerunCandidate& c) {
-        return !(c.spec.config.shear_rate >= gamma_min);
-    });
+bool inSelection(const SimulationConfig& config, const RerunSelection& selection) {
+    const double gamma = config.shear_rate;
+    if (selection.gamma_min && !(gamma >= *selection.gamma_min)) return false;
+    if (selection.gamma_max && !(gamma <= *selection.gamma_max)) return false;
+    if (!selection.nu_min && !selection.nu_max) return true;
+    if (config.ensemble == Ensemble::ConstantPressure) return false;
+    if (selection.nu_min && !(config.nu >= *selection.nu_min)) return false;
+    if (selection.nu_max && !(config.nu <= *selection.nu_max)) return false;
+    return true;
+}
+
+std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
+                                         const RerunSelection& selection) {
+    const auto refuseEmpty = [](const char* name, const std::optional<double>& lo,
+                                const std::optional<double>& hi) {
+        if (!lo || !hi || *lo <= *hi) return;
+        char text[160];
+        std::snprintf(text, sizeof text, "--%s-min %.6g is above --%s-max %.6g: nothing to rerun",
+                      name, *lo, name, *hi);
+        throwInvalid(text);
+    };
+    refuseEmpty("gamma", selection.gamma_min, selection.gamma_max);
+    refuseEmpty("nu", selection.nu_min, selection.nu_max);
+    std::erase_if(candidates,
+                  [&](const RerunCandidate& c) { return !inSelection(c.spec.config, selection); });
     std::stable_sort(
         candidates.begin(), candidates.end(),
         [](const RerunCandidate& a, const RerunCandidate& b) { return a.spec.cost < b.spec.cost; });
-    if (max_cost <= 0.0) return candidates;
+    if (selection.max_cost <= 0.0) return candidates;
     std::vector<RerunCandidate> out;
-    double left = max_cost;
+    double left = selection.max_cost;
     for (RerunCandidate& c : candidates) {
         if (c.spec.cost > left) break; // the rest cost more still
         left -= c.spec.cost;

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,10 +43,22 @@ struct RerunOutcome {
 // The name a rerun writes until it has reproduced the result: <run file>.rerun.
 std::filesystem::path rerunPath(const std::filesystem::path& run_file);
 
-// The candidates at Gamma >= gamma_min, cheapest first, while they fit in max_cost particle-steps
-// (all with max_cost <= 0).
-std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates, double gamma_min,
-                                         double max_cost);
+// Which reruns to take: the ranges are closed; unset bounds are open.
+struct RerunSelection {
+    std::optional<double> gamma_min, gamma_max;
+    // A constant-pressure task has no set nu (it finds its own), so either bound leaves it out.
+    std::optional<double> nu_min, nu_max;
+    double max_cost = 0.0; // particle-steps; <= 0: no budget
+};
+
+// Whether a task's parameters fall in the selection's ranges.
+bool inSelection(const SimulationConfig& config, const RerunSelection& selection);
+
+// The candidates in the selection's ranges, cheapest first, while they fit in its max_cost
+// particle-steps (all with max_cost <= 0). Throws Error(InvalidInput) for an empty range (a
+// minimum above its maximum).
+std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
+                                         const RerunSelection& selection);
 
 // Reruns them, `threads` at a time, each worker taking the next in the order given, and calls
 // done() from the worker that finished each (serialised). A rerun writes runs_dir/<run file>.rerun

@@ -627,7 +627,32 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
               std::string::npos)
         << dry.out;
     const Outcome fast = sh("fill-correlations --rerun --dry-run --gamma-min 0.03 " + db);
-    EXPECT_NE(fast.out.find("would rerun 2"), std::string::npos) << fast.out;
+    EXPECT_NE(fast.out.find("would rerun 2 ("), std::string::npos) << fast.out;
+    EXPECT_NE(fast.out.find("particle-steps, Gamma >= 0.03), cheapest first"), std::string::npos)
+        << fast.out;
+    // The ranges: nu 0.64 at Gamma 0.02 is the one task in both.
+    const Outcome one =
+        sh("fill-correlations --rerun --dry-run --gamma-max 0.03 --nu-min 0.62 " + db);
+    EXPECT_NE(one.out.find("would rerun 1 ("), std::string::npos) << one.out;
+    EXPECT_NE(one.out.find("Gamma <= 0.03, nu >= 0.62), cheapest first"), std::string::npos)
+        << one.out;
+    EXPECT_NE(one.out.find("  linear nu=0.64 Gamma=0.02 seed=1 ("), std::string::npos) << one.out;
+    const Outcome band = sh("fill-correlations --rerun --dry-run --nu-min 0.6 --nu-max 0.6 " + db);
+    EXPECT_NE(band.out.find("would rerun 2 ("), std::string::npos) << band.out;
+    EXPECT_NE(band.out.find("nu in [0.6, 0.6])"), std::string::npos) << band.out;
+    // An empty range, or a range without --rerun: one line, exit 2, nothing written.
+    for (const char* option : {"--rerun --nu-min 0.65 --nu-max 0.6",
+                               "--rerun --gamma-min 0.05 "
+                               "--gamma-max 0.02",
+                               "--nu-min 0.6", "--gamma-max 0.03"}) {
+        const Outcome empty = sh("fill-correlations " + db + " " + option);
+        EXPECT_EQ(empty.exit_code, 2) << option << ": " << empty.out;
+        EXPECT_EQ(lines(empty.out), 1) << empty.out;
+    }
+    const Outcome empty = sh("fill-correlations --rerun --nu-min 0.65 --nu-max 0.6 " + db);
+    EXPECT_NE(empty.out.find("--nu-min 0.65 is above --nu-max 0.6: nothing to rerun"),
+              std::string::npos)
+        << empty.out;
     EXPECT_FALSE(fs::exists(d / "c.runs"));
     EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
     {

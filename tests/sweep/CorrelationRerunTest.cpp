@@ -31,22 +31,86 @@ std::vector<std::int64_t> tasks(const std::vector<RerunCandidate>& v) {
     return out;
 }
 
+// A selection, field by field (designated initializers that leave fields out are warned about).
+struct Select {
+    RerunSelection s;
+    Select& gammaMin(double v) {
+        s.gamma_min = v;
+        return *this;
+    }
+    Select& gammaMax(double v) {
+        s.gamma_max = v;
+        return *this;
+    }
+    Select& nuMin(double v) {
+        s.nu_min = v;
+        return *this;
+    }
+    Select& nuMax(double v) {
+        s.nu_max = v;
+        return *this;
+    }
+    Select& budget(double v) {
+        s.max_cost = v;
+        return *this;
+    }
+    operator const RerunSelection&() const { return s; }
+};
+
 } // namespace
 
 TEST(CorrelationRerun, SelectsAboveTheGammaFloorCheapestFirstWithinTheBudget) {
     const std::vector<RerunCandidate> all = {candidate(1, 1e-4, 40.0), candidate(2, 1e-3, 4.0),
                                              candidate(3, 1e-2, 0.4), candidate(4, 1e-5, 400.0),
                                              candidate(5, 1e-3, 4.0)};
-    EXPECT_EQ(tasks(selectReruns(all, 0.0, 0.0)), (std::vector<std::int64_t>{3, 2, 5, 1, 4}))
+    EXPECT_EQ(tasks(selectReruns(all, {})), (std::vector<std::int64_t>{3, 2, 5, 1, 4}))
         << "no limit: all, cheapest first, ties in their order";
-    EXPECT_EQ(tasks(selectReruns(all, 1e-3, 0.0)), (std::vector<std::int64_t>{3, 2, 5}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().gammaMin(1e-3))),
+              (std::vector<std::int64_t>{3, 2, 5}));
     // 8.4 fits 3, 2 and 5 exactly; 40 does not fit what is left, nor anything after it.
-    EXPECT_EQ(tasks(selectReruns(all, 0.0, 8.4)), (std::vector<std::int64_t>{3, 2, 5}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().budget(8.4))), (std::vector<std::int64_t>{3, 2, 5}));
     // 41: 3 and 2 (4.4), then 5 (8.4); 1 (40) does not fit the 32.6 left.
-    EXPECT_EQ(tasks(selectReruns(all, 0.0, 41.0)), (std::vector<std::int64_t>{3, 2, 5}));
-    EXPECT_EQ(tasks(selectReruns(all, 0.0, 48.4)), (std::vector<std::int64_t>{3, 2, 5, 1}));
-    EXPECT_TRUE(selectReruns(all, 0.1, 0.0).empty());
-    EXPECT_TRUE(selectReruns(all, 0.0, 0.3).empty());
+    EXPECT_EQ(tasks(selectReruns(all, Select().budget(41.0))),
+              (std::vector<std::int64_t>{3, 2, 5}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().budget(48.4))),
+              (std::vector<std::int64_t>{3, 2, 5, 1}));
+    EXPECT_TRUE(selectReruns(all, Select().gammaMin(0.1)).empty());
+    EXPECT_TRUE(selectReruns(all, Select().budget(0.3)).empty());
+}
+
+TEST(CorrelationRerun, SelectsClosedRangesOfGammaAndNu) {
+    auto at = [](std::int64_t task, double nu, double gamma, double cost) {
+        RerunCandidate c = candidate(task, gamma, cost);
+        c.spec.config.nu = nu;
+        return c;
+    };
+    RerunCandidate pressure = at(6, 0.0, 1e-4, 5.0);
+    pressure.spec.config.ensemble = Ensemble::ConstantPressure;
+    pressure.spec.config.pi_target = 1.25e-3;
+    const std::vector<RerunCandidate> all = {at(1, 0.63, 1e-4, 4.0),    at(2, 0.635, 1e-4, 4.0),
+                                             at(3, 0.64, 1e-4, 4.0),    at(4, 0.645, 1e-4, 4.0),
+                                             at(5, 0.64, 3.16e-5, 9.0), pressure};
+    // The bounds are closed: 0.635 and 0.64 are in [0.635, 0.64]; the pressure task has no set nu.
+    EXPECT_EQ(tasks(selectReruns(all, Select().nuMin(0.635).nuMax(0.64))),
+              (std::vector<std::int64_t>{2, 3, 5}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().nuMin(0.64))), (std::vector<std::int64_t>{3, 4, 5}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().nuMax(0.63))), (std::vector<std::int64_t>{1}));
+    // Gamma alone keeps it; [1e-4, 1e-4] is the one rate.
+    EXPECT_EQ(tasks(selectReruns(all, Select().gammaMin(1e-4).gammaMax(1e-4))),
+              (std::vector<std::int64_t>{1, 2, 3, 4, 6}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().gammaMax(5e-5))), (std::vector<std::int64_t>{5}));
+    EXPECT_EQ(tasks(selectReruns(all, Select().gammaMax(1e-4).nuMin(0.64).budget(9.0))),
+              (std::vector<std::int64_t>{3, 4}))
+        << "in range, cheapest first, within the budget";
+    // An empty range is bad input, not an empty list.
+    EXPECT_THROW(selectReruns(all, Select().gammaMin(1e-3).gammaMax(1e-4)), Error);
+    try {
+        selectReruns(all, Select().nuMin(0.65).nuMax(0.64));
+        ADD_FAILURE() << "an empty nu range was taken";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+        EXPECT_STREQ(e.what(), "--nu-min 0.65 is above --nu-max 0.64: nothing to rerun");
+    }
 }
 
 TEST(CorrelationRerun, ThreadsBelowOneAreRefused) {
