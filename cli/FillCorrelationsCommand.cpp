@@ -16,6 +16,7 @@
 #include "jamsweep_version.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
+#include "store/RunsDirectory.hpp"
 #include "sweep/CorrelationFill.hpp"
 #include "sweep/CorrelationRerun.hpp"
 
@@ -126,9 +127,12 @@ struct RerunTally {
 RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunArguments& a) {
     RerunTally tally;
     std::vector<std::unique_ptr<ProcessLock>> locks;
-    if (!a.dry_run)
+    if (!a.dry_run) {
         for (const std::filesystem::path& p : paths)
             locks.push_back(rerunLock(p));
+        for (const std::filesystem::path& p : paths)
+            claimRunsDirectory(p);
+    }
     const std::atomic<bool>* stop = a.dry_run ? nullptr : &installStopHandlers();
     TaskRunOptions options;
     options.checkpoint_interval_s = a.checkpoint_interval_s;

@@ -17,6 +17,7 @@
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ProcessRecord.hpp"
+#include "store/RunsDirectory.hpp"
 #include "sweep/CampaignRun.hpp"
 #include "sweep/TaskOrder.hpp"
 #ifdef JAMSWEEP_HAVE_MPI
@@ -178,6 +179,10 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     std::vector<std::unique_ptr<ProcessLock>> locks;
     for (auto& d : dbs)
         locks.push_back(ResultStore::lockForWriting(d->path));
+    // Each database's run files' directory is its own (not another database's of the same stem),
+    // before any database is created.
+    for (auto& d : dbs)
+        claimRunsDirectory(d->path);
     for (std::size_t k = 0; k < dbs.size(); ++k)
         dbs[k]->store = std::make_unique<ResultStore>(
             ResultStore::openForWriting(dbs[k]->path, std::move(locks[k])));

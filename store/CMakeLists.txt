@@ -6,6 +6,7 @@ add_library(jamsweep_store
     ResultReader.cpp
     ResultStore.cpp
     RunFile.cpp
+    RunsDirectory.cpp
     TaskListing.cpp)
 target_include_directories(jamsweep_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jamsweep_store PUBLIC jamsweep_engine SQLite::SQLite3 hdf5::hdf5)

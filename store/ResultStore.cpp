@@ -1,4 +1,5 @@
 #include "store/ResultStore.hpp"
+#include "store/RunsDirectory.hpp"
 #include "store/UtcTime.hpp"
 
 #include <algorithm>
@@ -335,7 +336,7 @@ void ResultStore::checkSchema(bool may_create) {
 }
 
 std::filesystem::path ResultStore::runsDirectory() const {
-    return m_path.parent_path() / (m_path.stem().string() + ".runs");
+    return runsDirectoryOf(m_path);
 }
 
 std::int64_t ResultStore::upsertCampaign(const std::string& name, const std::string& file_path,

@@ -46,7 +46,8 @@ add_executable(store_runfile_tests store/RunFileTest.cpp)
 target_link_libraries(store_runfile_tests PRIVATE jamsweep_store GTest::gtest_main)
 gtest_discover_tests(store_runfile_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(store_tests store/ResultStoreTest.cpp store/ProcessRecordTest.cpp)
+add_executable(store_tests store/ResultStoreTest.cpp store/ProcessRecordTest.cpp
+    store/RunsDirectoryTest.cpp)
 target_link_libraries(store_tests PRIVATE jamsweep_store GTest::gtest_main SQLite::SQLite3)
 target_compile_definitions(store_tests PRIVATE
     JAMSWEEP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/store/data")

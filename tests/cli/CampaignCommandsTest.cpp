@@ -167,9 +167,35 @@ TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
     EXPECT_NE(o.exit_code, 0);
     EXPECT_NE(o.out.find("not a jamsweep database"), std::string::npos) << o.out;
     EXPECT_FALSE(fs::exists(d / "precious.txt.lock")) << "nothing may be created beside it";
+    EXPECT_FALSE(fs::exists(d / "precious.runs"));
     std::ifstream in(d / "precious.txt");
     std::string content((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(content, "my thesis\n");
+}
+
+// a.sqlite and a.db would share a.runs, and two campaigns could write one task's run file at once:
+// the second database is refused before it is created.
+TEST(RunCommand, TwoDatabasesOfOneStemDoNotShareTheirRunFiles) {
+    const fs::path d = freshDir("stem");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    fs::copy(smallCampaign() / "small.runs", d / "c.runs", fs::copy_options::recursive);
+    fs::remove(d / "c.runs" / ".database"); // as a directory from before the stamps
+    std::ofstream(d / "c.toml") << kSmall;
+    const Outcome first = sh("resume " + (d / "c.sqlite").string());
+    ASSERT_EQ(first.exit_code, 0) << first.out;
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.runs" / ".database"), "c.sqlite\n");
+    const std::string runs_before = jamsweep::test::slurp(d / "c.runs" / ".database");
+    const Outcome second = sh("run " + (d / "c.toml").string() + " --db " + (d / "c.db").string());
+    EXPECT_EQ(second.exit_code, 4) << second.out;
+    EXPECT_EQ(lines(second.out), 1) << second.out;
+    EXPECT_NE(second.out.find("holds the run files of"), std::string::npos) << second.out;
+    EXPECT_FALSE(fs::exists(d / "c.db")) << "nothing may be created";
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.runs" / ".database"), runs_before);
+    // A rerun for it is refused the same.
+    fs::copy_file(d / "c.sqlite", d / "c.db");
+    const Outcome rerun = sh("fill-correlations --rerun " + (d / "c.db").string());
+    EXPECT_EQ(rerun.exit_code, 4) << rerun.out;
+    EXPECT_NE(rerun.out.find("holds the run files of"), std::string::npos) << rerun.out;
 }
 
 TEST(RunCommand, AnEditedCampaignDropsThePointsItNoLongerHas) {
@@ -683,7 +709,9 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
             << busy.out;
         EXPECT_EQ(runFiles(), 3);
         for (const auto& e : fs::directory_iterator(d / "c.runs"))
-            EXPECT_EQ(e.path().extension(), ".h5") << "no side file left: " << e.path();
+            if (e.path().filename() != ".database") { // the directory's claim
+                EXPECT_EQ(e.path().extension(), ".h5") << "no side file left: " << e.path();
+            }
         EXPECT_EQ(nullCount(), 4);
     }
     // Free again: the plain fill takes the three reproduced ones, bit for bit what the runs
