@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -82,11 +83,11 @@ std::string describe(const TaskSpec& spec) {
     const SimulationConfig& c = spec.config;
     char text[160];
     if (c.ensemble == Ensemble::ConstantPressure)
-        std::snprintf(text, sizeof text, "%s Pi*=%.4g Gamma=%.3g seed=%llu",
+        std::snprintf(text, sizeof text, "%s Pi*=%.6g Gamma=%.6g seed=%llu",
                       std::string(lawName(c.law)).c_str(), c.pi_target, c.shear_rate,
                       static_cast<unsigned long long>(c.seed));
     else
-        std::snprintf(text, sizeof text, "%s nu=%.4g Gamma=%.3g seed=%llu",
+        std::snprintf(text, sizeof text, "%s nu=%.6g Gamma=%.6g seed=%llu",
                       std::string(lawName(c.law)).c_str(), c.nu, c.shear_rate,
                       static_cast<unsigned long long>(c.seed));
     return text;
@@ -100,11 +101,11 @@ std::string describe(const RerunSelection& s) {
                               const std::optional<double>& hi) {
         char text[96];
         if (lo && hi)
-            std::snprintf(text, sizeof text, ", %s in [%.4g, %.4g]", name, *lo, *hi);
+            std::snprintf(text, sizeof text, ", %s in [%.6g, %.6g]", name, *lo, *hi);
         else if (lo)
-            std::snprintf(text, sizeof text, ", %s >= %.4g", name, *lo);
+            std::snprintf(text, sizeof text, ", %s >= %.6g", name, *lo);
         else if (hi)
-            std::snprintf(text, sizeof text, ", %s <= %.4g", name, *hi);
+            std::snprintf(text, sizeof text, ", %s <= %.6g", name, *hi);
         else
             return;
         out += text;
@@ -127,6 +128,7 @@ struct RerunTally {
 RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunArguments& a) {
     RerunTally tally;
     std::vector<std::unique_ptr<ProcessLock>> locks;
+    checkRunsDirectories(paths); // a dry run too: it would be refused
     if (!a.dry_run) {
         for (const std::filesystem::path& p : paths)
             locks.push_back(rerunLock(p));
@@ -151,10 +153,19 @@ RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const R
         double cost = 0.0;
         for (const RerunCandidate& c : chosen)
             cost += c.spec.cost;
+        std::string left_out;
+        if (a.selection.nu_min || a.selection.nu_max) {
+            const auto pressure = std::count_if(all.begin(), all.end(), [](const auto& c) {
+                return c.spec.config.ensemble == Ensemble::ConstantPressure;
+            });
+            if (pressure > 0)
+                left_out = "; " + std::to_string(pressure) +
+                           " constant-pressure tasks left out by the nu bounds";
+        }
         std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
-                    "them; %s %zu (%.3g particle-steps%s), cheapest first\n",
+                    "them; %s %zu (%.3g particle-steps%s), cheapest first%s\n",
                     path.c_str(), all.size(), a.dry_run ? "would rerun" : "rerunning",
-                    chosen.size(), cost, describe(a.selection).c_str());
+                    chosen.size(), cost, describe(a.selection).c_str(), left_out.c_str());
         if (a.dry_run) {
             for (const RerunCandidate& c : chosen)
                 std::printf("  %s (%.3g particle-steps)\n", describe(c.spec).c_str(), c.spec.cost);
@@ -211,21 +222,17 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
         "beside a campaign; mind --threads), the fill that follows does");
     cmd->add_option("--gamma-min", rerun->selection.gamma_min,
                     "With --rerun: only tasks at Gamma >= this")
-        ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
     cmd->add_option("--gamma-max", rerun->selection.gamma_max,
                     "With --rerun: only tasks at Gamma <= this")
-        ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
     cmd->add_option("--nu-min", rerun->selection.nu_min,
                     "With --rerun: only constant-volume tasks at nu >= this (constant-pressure "
                     "tasks, whose nu is not set, are left out)")
-        ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
     cmd->add_option("--nu-max", rerun->selection.nu_max,
                     "With --rerun: only constant-volume tasks at nu <= this (constant-pressure "
                     "tasks are left out)")
-        ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
     cmd->add_option("--max-particle-steps", rerun->selection.max_cost,
                     "With --rerun: at most this many particle-steps of reruns, cheapest first")
@@ -251,7 +258,7 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
         // Each must be a jamsweep database already: refused before anything is created beside it.
         for (const std::filesystem::path& p : paths)
             ResultStore::openForReading(p);
-        selectReruns({}, rerun->selection); // an empty range: refused before anything is done
+        validateSelection(rerun->selection); // refused before anything is done
         if (!rerun->rerun) {
             fillDatabases(paths, false);
             return;

@@ -176,11 +176,15 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     std::vector<std::unique_ptr<DatabaseRun>> dbs = collectDatabases(opt, resume);
     // Every lock first: a database another process is running refuses the whole run before any
     // of the others is created, migrated or written.
+    // Each database's run files' directory must be its own (not another database's of the same
+    // stem): checked before any lock file is made, and claimed under the locks.
+    std::vector<std::filesystem::path> paths;
+    for (auto& d : dbs)
+        paths.push_back(d->path);
+    checkRunsDirectories(paths);
     std::vector<std::unique_ptr<ProcessLock>> locks;
     for (auto& d : dbs)
         locks.push_back(ResultStore::lockForWriting(d->path));
-    // Each database's run files' directory is its own (not another database's of the same stem),
-    // before any database is created.
     for (auto& d : dbs)
         claimRunsDirectory(d->path);
     for (std::size_t k = 0; k < dbs.size(); ++k)

@@ -1,12 +1,13 @@
 #include "store/RunsDirectory.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <system_error>
 
@@ -20,26 +21,106 @@ namespace {
     throw Error(ErrorCode::Storage, message);
 }
 
-std::string readStamp(const std::filesystem::path& stamp) {
-    std::ifstream in(stamp);
-    if (!in) storageError(stamp.string() + ": cannot read (" + std::strerror(errno) + ")");
-    std::string name;
-    std::getline(in, name);
-    return name;
+// The path a stamp holds for a database: absolute, symlinks resolved where they exist.
+std::filesystem::path stampedPath(const std::filesystem::path& database) {
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::weakly_canonical(database, ec);
+    if (ec) p = std::filesystem::absolute(database, ec);
+    if (ec) storageError(database.string() + ": cannot resolve the path (" + ec.message() + ")");
+    return p;
 }
 
-// Writes the stamp whole or not at all: a temporary beside it, renamed over it.
-void replaceStamp(const std::filesystem::path& stamp, const std::string& name) {
-    const std::filesystem::path tmp = stamp.string() + ".tmp";
+bool existsOrThrow(const std::filesystem::path& p) {
+    std::error_code ec;
+    const bool there = std::filesystem::exists(p, ec);
+    if (ec) storageError(p.string() + ": cannot tell whether it exists (" + ec.message() + ")");
+    return there;
+}
+
+// Whether two paths name one file or directory (false when either does not exist).
+bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    return std::filesystem::equivalent(a, b, ec) && !ec;
+}
+
+// Whether a process holds the database's lock (ProcessLock: an flock on "<db>.lock"). Creates
+// nothing: a lock file that is not there is not held.
+bool lockHeld(const std::filesystem::path& database) {
+    const std::string path = database.string() + ".lock";
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    ::close(fd); // and with it the shared lock, if it was taken
+    return held;
+}
+
+// The stamp's database, if it has one that is alive and still uses this directory: the database
+// that keeps another one out.
+std::optional<std::filesystem::path> liveOwner(const std::filesystem::path& database) {
+    const std::filesystem::path stamp = runsDirectoryStamp(database);
+    if (!existsOrThrow(stamp)) return std::nullopt;
+    std::ifstream in(stamp);
+    if (!in) storageError(stamp.string() + ": cannot read (" + std::strerror(errno) + ")");
+    std::string line;
+    std::getline(in, line);
+    if (line.empty()) return std::nullopt;
+    std::filesystem::path owner(line);
+    if (owner.is_relative()) owner = database.parent_path() / owner; // a stamp of 2026-12-16
+    if (owner == stampedPath(database) || sameFile(owner, database))
+        return std::nullopt;                                            // this one
+    if (!existsOrThrow(owner) && !lockHeld(owner)) return std::nullopt; // gone
+    // A copy of the directory brings its stamp along; the original database uses its own.
+    if (!sameFile(runsDirectoryOf(owner), runsDirectoryOf(database))) return std::nullopt;
+    return owner;
+}
+
+[[noreturn]] void refuse(const std::filesystem::path& database,
+                         const std::filesystem::path& owner) {
+    storageError(runsDirectoryOf(database).string() + " holds the run files of " + owner.string() +
+                 ", and " + database.string() +
+                 " would write its own there too: rename one of the two databases, with its "
+                 ".runs directory");
+}
+
+// An flock on the directory itself, for the life of the object.
+class DirectoryLock {
+public:
+    explicit DirectoryLock(const std::filesystem::path& dir)
+        : m_fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+        if (m_fd < 0 || ::flock(m_fd, LOCK_EX) != 0) {
+            const std::string why = std::strerror(errno);
+            if (m_fd >= 0) ::close(m_fd);
+            storageError(dir.string() + ": cannot lock the run files' directory (" + why + ")");
+        }
+    }
+    ~DirectoryLock() { ::close(m_fd); }
+    DirectoryLock(const DirectoryLock&) = delete;
+    DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+private:
+    int m_fd;
+};
+
+// Writes the stamp whole or not at all: a temporary of this process's, renamed over it.
+void writeStamp(const std::filesystem::path& stamp, const std::filesystem::path& database) {
+    const std::filesystem::path tmp =
+        stamp.string() + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+    std::error_code ec;
     {
         std::ofstream out(tmp, std::ios::trunc);
-        out << name << '\n';
+        out << database.string() << '\n';
         out.close();
-        if (!out) storageError(tmp.string() + ": cannot write");
+        if (!out) {
+            std::filesystem::remove(tmp, ec);
+            storageError(stamp.string() + ": cannot write");
+        }
     }
-    std::error_code ec;
     std::filesystem::rename(tmp, stamp, ec);
-    if (ec) storageError(stamp.string() + ": cannot write (" + ec.message() + ")");
+    if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        storageError(stamp.string() + ": cannot write (" + ec.message() + ")");
+    }
 }
 
 } // namespace
@@ -52,6 +133,22 @@ std::filesystem::path runsDirectoryStamp(const std::filesystem::path& database) 
     return runsDirectoryOf(database) / ".database";
 }
 
+void checkRunsDirectories(const std::vector<std::filesystem::path>& databases) {
+    for (std::size_t i = 0; i < databases.size(); ++i) {
+        if (const auto owner = liveOwner(databases[i])) refuse(databases[i], *owner);
+        for (std::size_t j = 0; j < i; ++j) {
+            const std::filesystem::path a = stampedPath(databases[j]);
+            const std::filesystem::path b = stampedPath(databases[i]);
+            if (a == b || sameFile(databases[i], databases[j])) continue; // one database
+            const std::filesystem::path ra = runsDirectoryOf(a), rb = runsDirectoryOf(b);
+            if (ra == rb || sameFile(ra, rb))
+                storageError(databases[j].string() + " and " + databases[i].string() +
+                             " would share the run files' directory " + rb.string() +
+                             ": rename one of them");
+        }
+    }
+}
+
 void claimRunsDirectory(const std::filesystem::path& database) {
     const std::filesystem::path dir = runsDirectoryOf(database);
     std::error_code ec;
@@ -59,32 +156,22 @@ void claimRunsDirectory(const std::filesystem::path& database) {
     if (ec)
         storageError(dir.string() + ": cannot create the run files' directory (" + ec.message() +
                      ")");
+    const DirectoryLock lock(dir);
+    if (const auto owner = liveOwner(database)) refuse(database, *owner);
     const std::filesystem::path stamp = runsDirectoryStamp(database);
-    const std::string name = database.filename().string();
-    const int fd = ::open(stamp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-        const std::string line = name + "\n";
-        const bool written =
-            ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
-        const bool closed = ::close(fd) == 0;
-        if (!written || !closed) {
-            std::filesystem::remove(stamp, ec); // a torn stamp would refuse this very database
-            storageError(stamp.string() + ": cannot write");
-        }
-        return;
+    const std::filesystem::path self = stampedPath(database);
+    if (existsOrThrow(stamp)) {
+        std::ifstream in(stamp);
+        std::string line;
+        std::getline(in, line);
+        std::filesystem::path named(line);
+        if (named.is_relative()) named = database.parent_path() / named;
+        // already this database's (a relative stamp, of 2026-12-16, is written again absolute)
+        if (!std::filesystem::path(line).is_relative() &&
+            (named == self || sameFile(named, database)))
+            return;
     }
-    if (errno != EEXIST)
-        storageError(stamp.string() + ": cannot create (" + std::strerror(errno) + ")");
-    const std::string owner = readStamp(stamp);
-    if (owner == name) return;
-    const std::filesystem::path other = database.parent_path() / owner;
-    const bool other_exists = !owner.empty() && std::filesystem::exists(other, ec);
-    if (other_exists && !std::filesystem::equivalent(other, database, ec))
-        storageError(dir.string() + " holds the run files of " + other.string() + ", and " +
-                     database.string() +
-                     " (the same stem) would share them: rename one of the two databases, with "
-                     "its .runs directory");
-    replaceStamp(stamp, name); // its database is gone (renamed or deleted), or is this one
+    writeStamp(stamp, self);
 }
 
 } // namespace jamsweep

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <system_error>
@@ -14,29 +16,60 @@
 
 namespace jamsweep {
 
-bool inSelection(const SimulationConfig& config, const RerunSelection& selection) {
-    const double gamma = config.shear_rate;
-    if (selection.gamma_min && !(gamma >= *selection.gamma_min)) return false;
-    if (selection.gamma_max && !(gamma <= *selection.gamma_max)) return false;
-    if (!selection.nu_min && !selection.nu_max) return true;
-    if (config.ensemble == Ensemble::ConstantPressure) return false;
-    if (selection.nu_min && !(config.nu >= *selection.nu_min)) return false;
-    if (selection.nu_max && !(config.nu <= *selection.nu_max)) return false;
-    return true;
+namespace {
+
+// The bounds hold within this relative tolerance, so that a value printed to 6 digits (as the
+// plan prints them) selects its task: 10^-3.5 is 0.000316228 there.
+constexpr double kBoundTolerance = 1e-5;
+
+bool atLeast(double v, const std::optional<double>& lo) {
+    return !lo || v >= *lo * (1.0 - kBoundTolerance);
 }
 
-std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
-                                         const RerunSelection& selection) {
+bool atMost(double v, const std::optional<double>& hi) {
+    return !hi || v <= *hi * (1.0 + kBoundTolerance);
+}
+
+} // namespace
+
+bool inSelection(const SimulationConfig& config, const RerunSelection& selection) {
+    if (!atLeast(config.shear_rate, selection.gamma_min) ||
+        !atMost(config.shear_rate, selection.gamma_max))
+        return false;
+    if (!selection.nu_min && !selection.nu_max) return true;
+    if (config.ensemble == Ensemble::ConstantPressure) return false;
+    return atLeast(config.nu, selection.nu_min) && atMost(config.nu, selection.nu_max);
+}
+
+void validateSelection(const RerunSelection& selection) {
+    const auto check = [](const char* name, const std::optional<double>& v, double most) {
+        if (!v || (std::isfinite(*v) && *v > 0.0 && *v <= most)) return;
+        char text[160];
+        std::snprintf(text, sizeof text, "%s %g: must be a number in (0, %g]", name, *v, most);
+        throwInvalid(text);
+    };
+    const double huge = std::numeric_limits<double>::max();
+    check("gamma_min", selection.gamma_min, huge);
+    check("gamma_max", selection.gamma_max, huge);
+    check("nu_min", selection.nu_min, 1.0);
+    check("nu_max", selection.nu_max, 1.0);
     const auto refuseEmpty = [](const char* name, const std::optional<double>& lo,
                                 const std::optional<double>& hi) {
         if (!lo || !hi || *lo <= *hi) return;
         char text[160];
-        std::snprintf(text, sizeof text, "--%s-min %.6g is above --%s-max %.6g: nothing to rerun",
+        std::snprintf(text, sizeof text,
+                      "%s_min %.6g is above %s_max %.6g: the range is empty, nothing to rerun",
                       name, *lo, name, *hi);
         throwInvalid(text);
     };
     refuseEmpty("gamma", selection.gamma_min, selection.gamma_max);
     refuseEmpty("nu", selection.nu_min, selection.nu_max);
+    if (std::isnan(selection.max_cost)) throwInvalid("max_cost nan: must be a number");
+}
+
+std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
+                                         const RerunSelection& selection) {
+    validateSelection(selection);
     std::erase_if(candidates,
                   [&](const RerunCandidate& c) { return !inSelection(c.spec.config, selection); });
     std::stable_sort(

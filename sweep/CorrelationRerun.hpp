@@ -43,7 +43,8 @@ struct RerunOutcome {
 // The name a rerun writes until it has reproduced the result: <run file>.rerun.
 std::filesystem::path rerunPath(const std::filesystem::path& run_file);
 
-// Which reruns to take: the ranges are closed; unset bounds are open.
+// Which reruns to take. The ranges are closed (within a relative 1e-5, so that a bound typed from
+// a value printed to 6 digits selects its task); unset bounds are open.
 struct RerunSelection {
     std::optional<double> gamma_min, gamma_max;
     // A constant-pressure task has no set nu (it finds its own), so either bound leaves it out.
@@ -51,12 +52,15 @@ struct RerunSelection {
     double max_cost = 0.0; // particle-steps; <= 0: no budget
 };
 
+// Throws Error(InvalidInput) for a bound that is not a positive number (nu: in (0, 1]), or an
+// empty range (a minimum above its maximum), naming the field.
+void validateSelection(const RerunSelection& selection);
+
 // Whether a task's parameters fall in the selection's ranges.
 bool inSelection(const SimulationConfig& config, const RerunSelection& selection);
 
-// The candidates in the selection's ranges, cheapest first, while they fit in its max_cost
-// particle-steps (all with max_cost <= 0). Throws Error(InvalidInput) for an empty range (a
-// minimum above its maximum).
+// The candidates in the selection's ranges (validated first), cheapest first, while they fit in
+// its max_cost particle-steps (all with max_cost <= 0).
 std::vector<RerunCandidate> selectReruns(std::vector<RerunCandidate> candidates,
                                          const RerunSelection& selection);
 

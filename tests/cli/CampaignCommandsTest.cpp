@@ -183,19 +183,32 @@ TEST(RunCommand, TwoDatabasesOfOneStemDoNotShareTheirRunFiles) {
     std::ofstream(d / "c.toml") << kSmall;
     const Outcome first = sh("resume " + (d / "c.sqlite").string());
     ASSERT_EQ(first.exit_code, 0) << first.out;
-    EXPECT_EQ(jamsweep::test::slurp(d / "c.runs" / ".database"), "c.sqlite\n");
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.runs" / ".database"),
+              fs::weakly_canonical(d / "c.sqlite").string() + "\n");
     const std::string runs_before = jamsweep::test::slurp(d / "c.runs" / ".database");
     const Outcome second = sh("run " + (d / "c.toml").string() + " --db " + (d / "c.db").string());
     EXPECT_EQ(second.exit_code, 4) << second.out;
     EXPECT_EQ(lines(second.out), 1) << second.out;
     EXPECT_NE(second.out.find("holds the run files of"), std::string::npos) << second.out;
     EXPECT_FALSE(fs::exists(d / "c.db")) << "nothing may be created";
+    EXPECT_FALSE(fs::exists(d / "c.db.lock")) << "nor a lock file beside it";
     EXPECT_EQ(jamsweep::test::slurp(d / "c.runs" / ".database"), runs_before);
     // A rerun for it is refused the same.
     fs::copy_file(d / "c.sqlite", d / "c.db");
     const Outcome rerun = sh("fill-correlations --rerun " + (d / "c.db").string());
     EXPECT_EQ(rerun.exit_code, 4) << rerun.out;
     EXPECT_NE(rerun.out.find("holds the run files of"), std::string::npos) << rerun.out;
+    EXPECT_EQ(lines(rerun.out), 1) << rerun.out;
+    EXPECT_FALSE(fs::exists(d / "c.db.rerun.lock"));
+    const Outcome dry = sh("fill-correlations --rerun --dry-run " + (d / "c.db").string());
+    EXPECT_EQ(dry.exit_code, 4) << "a dry run says what the run would: " << dry.out;
+    // A copy of the database with a copy of its directory is its own.
+    fs::copy_file(d / "c.sqlite", d / "e.sqlite");
+    fs::copy(d / "c.runs", d / "e.runs", fs::copy_options::recursive);
+    const Outcome copy = sh("resume " + (d / "e.sqlite").string());
+    EXPECT_EQ(copy.exit_code, 0) << copy.out;
+    EXPECT_EQ(jamsweep::test::slurp(d / "e.runs" / ".database"),
+              fs::weakly_canonical(d / "e.sqlite").string() + "\n");
 }
 
 TEST(RunCommand, AnEditedCampaignDropsThePointsItNoLongerHas) {
@@ -667,16 +680,16 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
     EXPECT_NE(band.out.find("would rerun 2 ("), std::string::npos) << band.out;
     EXPECT_NE(band.out.find("nu in [0.6, 0.6])"), std::string::npos) << band.out;
     // An empty range, or a range without --rerun: one line, exit 2, nothing written.
-    for (const char* option : {"--rerun --nu-min 0.65 --nu-max 0.6",
-                               "--rerun --gamma-min 0.05 "
-                               "--gamma-max 0.02",
-                               "--nu-min 0.6", "--gamma-max 0.03"}) {
+    for (const char* option :
+         {"--rerun --nu-min 0.65 --nu-max 0.6", "--rerun --gamma-min 0.05 --gamma-max 0.02",
+          "--nu-min 0.6", "--gamma-max 0.03", "--rerun --nu-max nan", "--rerun --nu-min 0",
+          "--rerun --gamma-max -1", "--rerun --nu-max 64"}) {
         const Outcome empty = sh("fill-correlations " + db + " " + option);
         EXPECT_EQ(empty.exit_code, 2) << option << ": " << empty.out;
         EXPECT_EQ(lines(empty.out), 1) << empty.out;
     }
     const Outcome empty = sh("fill-correlations --rerun --nu-min 0.65 --nu-max 0.6 " + db);
-    EXPECT_NE(empty.out.find("--nu-min 0.65 is above --nu-max 0.6: nothing to rerun"),
+    EXPECT_NE(empty.out.find("nu_min 0.65 is above nu_max 0.6: the range is empty"),
               std::string::npos)
         << empty.out;
     EXPECT_FALSE(fs::exists(d / "c.runs"));

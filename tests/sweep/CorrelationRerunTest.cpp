@@ -109,8 +109,29 @@ TEST(CorrelationRerun, SelectsClosedRangesOfGammaAndNu) {
         ADD_FAILURE() << "an empty nu range was taken";
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
-        EXPECT_STREQ(e.what(), "--nu-min 0.65 is above --nu-max 0.64: nothing to rerun");
+        EXPECT_STREQ(e.what(),
+                     "nu_min 0.65 is above nu_max 0.64: the range is empty, nothing to rerun");
     }
+    // Not a number, not positive, or nu above 1: refused, naming the bound.
+    for (const RerunSelection& bad :
+         {RerunSelection(Select().nuMin(std::nan(""))), RerunSelection(Select().gammaMax(0.0)),
+          RerunSelection(Select().gammaMin(-1e-4)), RerunSelection(Select().nuMax(64.0)),
+          RerunSelection(Select().gammaMax(INFINITY))})
+        EXPECT_THROW(selectReruns(all, bad), Error);
+    EXPECT_THROW(validateSelection(Select().nuMax(64.0)), Error);
+    // A bound typed from the plan's 6 digits selects its task: 10^-3.5 printed as 0.000316228.
+    const std::vector<RerunCandidate> log_grid = {at(7, 0.635, std::pow(10.0, -3.5), 1.0),
+                                                  at(8, 0.63625, 1e-3, 1.0)};
+    EXPECT_EQ(tasks(selectReruns(log_grid, Select().gammaMax(0.000316228))),
+              (std::vector<std::int64_t>{7}));
+    EXPECT_EQ(tasks(selectReruns(log_grid, Select().gammaMin(0.000316228))),
+              (std::vector<std::int64_t>{7, 8}));
+    EXPECT_EQ(tasks(selectReruns(log_grid, Select().nuMin(0.63625))),
+              (std::vector<std::int64_t>{8}));
+    // ... but not the next grid point: 10^-3.5 (1 + 1e-4) is out.
+    EXPECT_TRUE(
+        selectReruns(log_grid, Select().gammaMin(std::pow(10.0, -3.5) * 1.0001).gammaMax(9.99e-4))
+            .empty());
 }
 
 TEST(CorrelationRerun, ThreadsBelowOneAreRefused) {
