@@ -122,9 +122,11 @@ struct RerunTally {
     std::size_t failed = 0;
 };
 
-// Reruns, database by database, the results without a correlation whose run files are gone,
-// holding each database's rerun lock (not its campaign lock: it writes run files of finished tasks
-// only, and renames one into place only when it reproduced the recorded result).
+// Reruns the results without a correlation whose run files are gone, those of all the databases
+// in one pool of workers, cheapest first (so that a database with one rerun does not leave the
+// other workers idle), the budget over all of them; holding each database's rerun lock (not its
+// campaign lock: it writes run files of finished tasks only, and renames one into place only when
+// it reproduced the recorded result).
 RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const RerunArguments& a) {
     RerunTally tally;
     std::vector<std::unique_ptr<ProcessLock>> locks;
@@ -135,72 +137,105 @@ RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const R
         for (const std::filesystem::path& p : paths)
             claimRunsDirectory(p);
     }
-    const std::atomic<bool>* stop = a.dry_run ? nullptr : &installStopHandlers();
+    // Every database's candidates in range, then the cheapest of them all within the budget.
+    RerunSelection in_range = a.selection;
+    in_range.max_cost = 0.0;
+    std::vector<RerunCandidate> pooled;
+    std::vector<std::size_t> owner; // pooled[k] is a rerun of paths[owner[k]]
+    std::vector<std::size_t> without(paths.size(), 0), pressure(paths.size(), 0);
+    std::vector<std::filesystem::path> runs(paths.size());
+    for (std::size_t k = 0; k < paths.size(); ++k) {
+        std::vector<RerunCandidate> all;
+        {
+            ResultStore ro = ResultStore::openForReading(paths[k]);
+            runs[k] = ro.runsDirectory();
+            all = planCorrelationFill(ro).rerunnable;
+        }
+        without[k] = all.size();
+        if (a.selection.nu_min || a.selection.nu_max)
+            pressure[k] = static_cast<std::size_t>(
+                std::count_if(all.begin(), all.end(), [](const RerunCandidate& c) {
+                    return c.spec.config.ensemble == Ensemble::ConstantPressure;
+                }));
+        for (RerunCandidate& c : selectReruns(std::move(all), in_range)) {
+            pooled.push_back(std::move(c));
+            owner.push_back(k);
+        }
+    }
+    // Cheapest first over all the databases (equal costs in the databases' order), then the budget.
+    std::vector<std::size_t> order(pooled.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+        order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return pooled[x].spec.cost < pooled[y].spec.cost;
+    });
+    std::vector<RerunCandidate> chosen;
+    std::vector<std::filesystem::path> chosen_runs;
+    std::vector<std::size_t> chosen_owner;
+    double left = a.selection.max_cost;
+    for (std::size_t k : order) {
+        if (a.selection.max_cost > 0.0) {
+            if (pooled[k].spec.cost > left) break; // the rest cost more still
+            left -= pooled[k].spec.cost;
+        }
+        chosen.push_back(pooled[k]);
+        chosen_runs.push_back(runs[owner[k]]);
+        chosen_owner.push_back(owner[k]);
+    }
+    for (std::size_t k = 0; k < paths.size(); ++k) {
+        std::size_t n = 0;
+        double cost = 0.0;
+        for (std::size_t i = 0; i < chosen.size(); ++i)
+            if (chosen_owner[i] == k) ++n, cost += chosen[i].spec.cost;
+        const std::string left_out = pressure[k] > 0
+                                         ? "; " + std::to_string(pressure[k]) +
+                                               " constant-pressure tasks left out by the nu bounds"
+                                         : std::string();
+        std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
+                    "them; %s %zu (%.3g particle-steps%s), cheapest first%s\n",
+                    paths[k].c_str(), without[k], a.dry_run ? "would rerun" : "rerunning", n, cost,
+                    describe(a.selection).c_str(), left_out.c_str());
+        if (a.dry_run)
+            for (std::size_t i = 0; i < chosen.size(); ++i)
+                if (chosen_owner[i] == k)
+                    std::printf("  %s (%.3g particle-steps)\n", describe(chosen[i].spec).c_str(),
+                                chosen[i].spec.cost);
+    }
+    if (a.dry_run || chosen.empty()) return tally;
+    std::fflush(stdout);
+    const std::atomic<bool>* stop = &installStopHandlers();
     TaskRunOptions options;
     options.checkpoint_interval_s = a.checkpoint_interval_s;
     options.code_version = JAMSWEEP_VERSION;
     options.stop = stop;
     const int threads = a.threads > 0 ? a.threads : tbb::this_task_arena::max_concurrency();
-    for (const std::filesystem::path& path : paths) {
-        std::vector<RerunCandidate> all;
-        std::filesystem::path runs;
-        {
-            ResultStore ro = ResultStore::openForReading(path);
-            runs = ro.runsDirectory();
-            all = planCorrelationFill(ro).rerunnable;
-        }
-        const std::vector<RerunCandidate> chosen = selectReruns(all, a.selection);
-        double cost = 0.0;
-        for (const RerunCandidate& c : chosen)
-            cost += c.spec.cost;
-        std::string left_out;
-        if (a.selection.nu_min || a.selection.nu_max) {
-            const auto pressure = std::count_if(all.begin(), all.end(), [](const auto& c) {
-                return c.spec.config.ensemble == Ensemble::ConstantPressure;
-            });
-            if (pressure > 0)
-                left_out = "; " + std::to_string(pressure) +
-                           " constant-pressure tasks left out by the nu bounds";
-        }
-        std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
-                    "them; %s %zu (%.3g particle-steps%s), cheapest first%s\n",
-                    path.c_str(), all.size(), a.dry_run ? "would rerun" : "rerunning",
-                    chosen.size(), cost, describe(a.selection).c_str(), left_out.c_str());
-        if (a.dry_run) {
-            for (const RerunCandidate& c : chosen)
-                std::printf("  %s (%.3g particle-steps)\n", describe(c.spec).c_str(), c.spec.cost);
-            continue;
-        }
-        std::fflush(stdout);
-        const auto done = [&tally](const RerunCandidate& c, const RerunOutcome& o) {
-            const char* what = "";
-            switch (o.kind) {
-            case RerunOutcome::Kind::Reproduced:
-                what = "reproduced the recorded result";
-                break;
-            case RerunOutcome::Kind::Differs:
-                what = "DID NOT reproduce the recorded result (nothing kept)";
-                break;
-            case RerunOutcome::Kind::Failed:
-                what = "failed";
-                ++tally.failed;
-                break;
-            case RerunOutcome::Kind::Interrupted:
-                what = "interrupted (its checkpoint is kept)";
-                break;
-            case RerunOutcome::Kind::NotStarted:
-                return; // stopped before it: said once, below
-            }
-            std::printf("  rerun %s: %s%s%s (%.0f s)\n", describe(c.spec).c_str(), what,
-                        o.error.empty() ? "" : ": ", o.error.c_str(), o.wall_s);
-            std::fflush(stdout);
-        };
-        rerunTasks(chosen, runs, threads, options, done); // all NotStarted if already stopped
-        if (stop && stop->load()) {
-            tally.stopped = true;
+    const auto done = [&](const RerunCandidate& c, const RerunOutcome& o) {
+        const char* what = "";
+        switch (o.kind) {
+        case RerunOutcome::Kind::Reproduced:
+            what = "reproduced the recorded result";
             break;
+        case RerunOutcome::Kind::Differs:
+            what = "DID NOT reproduce the recorded result (nothing kept)";
+            break;
+        case RerunOutcome::Kind::Failed:
+            what = "failed";
+            ++tally.failed;
+            break;
+        case RerunOutcome::Kind::Interrupted:
+            what = "interrupted (its checkpoint is kept)";
+            break;
+        case RerunOutcome::Kind::NotStarted:
+            return; // stopped before it: said once, by the caller
         }
-    }
+        const std::size_t i = static_cast<std::size_t>(&c - chosen.data());
+        std::printf("  rerun %s [%s]: %s%s%s (%.0f s)\n", describe(c.spec).c_str(),
+                    paths[chosen_owner[i]].filename().c_str(), what, o.error.empty() ? "" : ": ",
+                    o.error.c_str(), o.wall_s);
+        std::fflush(stdout);
+    };
+    rerunTasks(chosen, chosen_runs, threads, options, done);
+    tally.stopped = stop->load();
     return tally;
 }
 
@@ -234,8 +269,10 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
                     "With --rerun: only constant-volume tasks at nu <= this (constant-pressure "
                     "tasks are left out)")
         ->needs(rerun_flag);
-    cmd->add_option("--max-particle-steps", rerun->selection.max_cost,
-                    "With --rerun: at most this many particle-steps of reruns, cheapest first")
+    cmd->add_option(
+           "--max-particle-steps", rerun->selection.max_cost,
+           "With --rerun: at most this many particle-steps of reruns, cheapest first, over all the "
+           "databases given (their reruns share one pool of workers)")
         ->check(CLI::PositiveNumber)
         ->needs(rerun_flag);
     cmd->add_option("--threads", rerun->threads,

@@ -98,7 +98,18 @@ std::vector<RerunOutcome>
 rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::path& runs_dir,
            int threads, const TaskRunOptions& options,
            const std::function<void(const RerunCandidate&, const RerunOutcome&)>& done) {
+    return rerunTasks(reruns, std::vector<std::filesystem::path>(reruns.size(), runs_dir), threads,
+                      options, done);
+}
+
+std::vector<RerunOutcome>
+rerunTasks(const std::vector<RerunCandidate>& reruns,
+           const std::vector<std::filesystem::path>& runs_dirs, int threads,
+           const TaskRunOptions& options,
+           const std::function<void(const RerunCandidate&, const RerunOutcome&)>& done) {
     if (threads < 1) throw Error(ErrorCode::InvalidInput, "threads must be at least 1");
+    if (runs_dirs.size() != reruns.size())
+        throw Error(ErrorCode::Internal, "rerunTasks: one runs directory per rerun");
     std::vector<RerunOutcome> out(reruns.size());
     std::mutex report;
     // `threads` workers, each taking the next rerun in the order given (cheapest first), so that
@@ -112,7 +123,7 @@ rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::pat
             if (options.stop && options.stop->load()) {
                 o.kind = RerunOutcome::Kind::NotStarted;
             } else {
-                const std::filesystem::path target = runs_dir / c.spec.run_file;
+                const std::filesystem::path target = runs_dirs[i] / c.spec.run_file;
                 const std::filesystem::path side = rerunPath(target);
                 const TaskOutcome t = runTask(c.spec, side, options);
                 o.wall_s = t.wall_s;

@@ -75,6 +75,14 @@ rerunTasks(const std::vector<RerunCandidate>& reruns, const std::filesystem::pat
            int threads, const TaskRunOptions& options,
            const std::function<void(const RerunCandidate&, const RerunOutcome&)>& done);
 
+// The same over the reruns of several databases, in one pool: reruns[i] writes into runs_dirs[i].
+// done's candidate is reruns[i] itself, so &c - reruns.data() is its index.
+std::vector<RerunOutcome>
+rerunTasks(const std::vector<RerunCandidate>& reruns,
+           const std::vector<std::filesystem::path>& runs_dirs, int threads,
+           const TaskRunOptions& options,
+           const std::function<void(const RerunCandidate&, const RerunOutcome&)>& done);
+
 // The lock of a database's reruns: an exclusive flock on "<db>.rerun.lock", which the campaign's
 // own lock ("<db>.lock") does not touch. Throws Error(Storage) when another process holds it.
 std::unique_ptr<ProcessLock> rerunLock(const std::filesystem::path& database);

@@ -763,6 +763,56 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
 // The use it is for: a database recorded before schema 6, with its run files. Made here from the
 // small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
 // back every run's own value, and migrates the file to 6.
+// Two databases' reruns share one pool of workers, cheapest first over both, and the budget is
+// over both: a database with one rerun does not leave the other workers idle.
+TEST(FillCorrelationsCommand, RerunsOfSeveralDatabasesShareOnePoolAndOneBudget) {
+    const fs::path d = freshDir("fill-pool");
+    std::vector<double> costs;
+    for (const char* name : {"c.sqlite", "e.sqlite"}) {
+        fs::copy_file(smallCampaign() / "small.sqlite", d / name);
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / name);
+        store.database().exec("UPDATE task_results SET sigma_pi_corr = NULL");
+        auto st = store.database().prepare("SELECT cost FROM tasks ORDER BY cost");
+        costs.clear();
+        while (st.step())
+            costs.push_back(st.getDouble(0));
+    }
+    ASSERT_EQ(costs.size(), 4u);
+    ASSERT_LT(costs[1], costs[2]) << "two cheap tasks (Gamma 0.05) and two dear ones";
+    const std::string both = (d / "c.sqlite").string() + " " + (d / "e.sqlite").string();
+    // Three cheap ones fit: both of c's and one of e's (per database, each would get two).
+    char budget[64];
+    std::snprintf(budget, sizeof budget, "%.17g", 3.0 * costs[1] * (1 + 1e-9));
+    const Outcome dry = sh("fill-correlations --rerun --dry-run --max-particle-steps " +
+                           std::string(budget) + " " + both);
+    ASSERT_EQ(dry.exit_code, 0) << dry.out;
+    EXPECT_NE(dry.out.find("c.sqlite: 4 results without a Sigma-Pi correlation have no run file "
+                           "holding them; would rerun 2 ("),
+              std::string::npos)
+        << dry.out;
+    EXPECT_NE(dry.out.find("e.sqlite: 4 results without a Sigma-Pi correlation have no run file "
+                           "holding them; would rerun 1 ("),
+              std::string::npos)
+        << dry.out;
+    // The real thing, on two workers: each rerun says whose it is, all reproduce, both are filled.
+    const Outcome run = sh("fill-correlations --rerun --threads 2 --max-particle-steps " +
+                           std::string(budget) + " " + both);
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+    std::ptrdiff_t in_c = 0, in_e = 0;
+    const std::regex line(
+        "rerun linear [^\\[]*\\[([ce])\\.sqlite\\]: reproduced the recorded result");
+    for (std::sregex_iterator it(run.out.begin(), run.out.end(), line), end; it != end; ++it)
+        ((*it)[1] == "c" ? in_c : in_e) += 1;
+    EXPECT_EQ(in_c, 2) << run.out;
+    EXPECT_EQ(in_e, 1) << run.out;
+    EXPECT_NE(run.out.find("c.sqlite: 2 of 4 results without a Sigma-Pi correlation filled"),
+              std::string::npos)
+        << run.out;
+    EXPECT_NE(run.out.find("e.sqlite: 1 of 4 results without a Sigma-Pi correlation filled"),
+              std::string::npos)
+        << run.out;
+}
+
 TEST(FillCorrelationsCommand, FillsASchema5DatabaseAndMigratesIt) {
     const fs::path d = freshDir("fill-v5");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
