@@ -182,6 +182,11 @@ RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const R
         chosen_runs.push_back(runs[owner[k]]);
         chosen_owner.push_back(owner[k]);
     }
+    RerunSelection ranges = a.selection; // the plan lines: the budget is said once, for all
+    ranges.max_cost = 0.0;
+    double total = 0.0;
+    for (const RerunCandidate& c : chosen)
+        total += c.spec.cost;
     for (std::size_t k = 0; k < paths.size(); ++k) {
         std::size_t n = 0;
         double cost = 0.0;
@@ -194,12 +199,21 @@ RerunTally rerunMissing(const std::vector<std::filesystem::path>& paths, const R
         std::printf("%s: %zu results without a Sigma-Pi correlation have no run file holding "
                     "them; %s %zu (%.3g particle-steps%s), cheapest first%s\n",
                     paths[k].c_str(), without[k], a.dry_run ? "would rerun" : "rerunning", n, cost,
-                    describe(a.selection).c_str(), left_out.c_str());
+                    describe(ranges).c_str(), left_out.c_str());
         if (a.dry_run)
             for (std::size_t i = 0; i < chosen.size(); ++i)
                 if (chosen_owner[i] == k)
                     std::printf("  %s (%.3g particle-steps)\n", describe(chosen[i].spec).c_str(),
                                 chosen[i].spec.cost);
+    }
+    if (paths.size() > 1 || a.selection.max_cost > 0.0) {
+        const std::string budget = a.selection.max_cost > 0.0
+                                       ? ", within the budget of " +
+                                             analysis::numberText(a.selection.max_cost, "%.3g") +
+                                             " particle-steps"
+                                       : std::string();
+        std::printf("in all: %zu reruns (%.3g particle-steps%s), cheapest first over all\n",
+                    chosen.size(), total, budget.c_str());
     }
     if (a.dry_run || chosen.empty()) return tally;
     std::fflush(stdout);

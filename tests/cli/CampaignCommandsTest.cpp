@@ -760,9 +760,6 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
     EXPECT_NE(again.out.find("DID NOT reproduce"), std::string::npos) << again.out;
 }
 
-// The use it is for: a database recorded before schema 6, with its run files. Made here from the
-// small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
-// back every run's own value, and migrates the file to 6.
 // Two databases' reruns share one pool of workers, cheapest first over both, and the budget is
 // over both: a database with one rerun does not leave the other workers idle.
 TEST(FillCorrelationsCommand, RerunsOfSeveralDatabasesShareOnePoolAndOneBudget) {
@@ -794,6 +791,7 @@ TEST(FillCorrelationsCommand, RerunsOfSeveralDatabasesShareOnePoolAndOneBudget) 
                            "holding them; would rerun 1 ("),
               std::string::npos)
         << dry.out;
+    EXPECT_NE(dry.out.find("in all: 3 reruns ("), std::string::npos) << dry.out;
     // The real thing, on two workers: each rerun says whose it is, all reproduce, both are filled.
     const Outcome run = sh("fill-correlations --rerun --threads 2 --max-particle-steps " +
                            std::string(budget) + " " + both);
@@ -813,6 +811,9 @@ TEST(FillCorrelationsCommand, RerunsOfSeveralDatabasesShareOnePoolAndOneBudget) 
         << run.out;
 }
 
+// The use it is for: a database recorded before schema 6, with its run files. Made here from the
+// small campaign's by taking the column out again (as a schema-5 file has none); the fill gives
+// back every run's own value, and migrates the file to 6.
 TEST(FillCorrelationsCommand, FillsASchema5DatabaseAndMigratesIt) {
     const fs::path d = freshDir("fill-v5");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
