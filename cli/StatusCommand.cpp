@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/DatabaseArgument.hpp"
+#include "store/ProcessLock.hpp"
 #include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
@@ -135,6 +136,40 @@ std::pair<std::vector<std::int64_t>, double> checkpointed(ResultStore& store,
         }
     }
     return {tasks, steps};
+}
+
+// The reruns of `fill-correlations --rerun` that wait in <run file>.rerun (stopped, to be
+// continued by the same command) or are running now (the database's rerun lock is held).
+void printReruns(ResultStore& store) {
+    const std::filesystem::path runs = store.runsDirectory();
+    std::error_code ec;
+    std::vector<std::string> files;
+    for (std::filesystem::directory_iterator it(runs, ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().extension() == ".rerun") files.push_back(it->path().stem().string());
+    if (files.empty()) return;
+    std::sort(files.begin(), files.end());
+    const bool running = ProcessLock::isHeld(store.path().string() + ".rerun");
+    std::printf("%s: %zu rerun%s of fill-correlations --rerun %s, %s in %s/*.rerun:\n",
+                store.path().string().c_str(), files.size(), files.size() == 1 ? "" : "s",
+                running ? "running now" : "stopped (the same command continues them)",
+                files.size() == 1 ? "its checkpoint" : "their checkpoints", runs.string().c_str());
+    const std::string point =
+        store.schemaVersion() >= 2
+            ? "CASE WHEN ensemble = 'constant-pressure' THEN 'Pi*' ELSE 'nu' END, "
+              "CASE WHEN ensemble = 'constant-pressure' THEN pi_target ELSE nu END"
+            : "'nu', nu";
+    auto task = store.database().prepare("SELECT law, " + point +
+                                         ", gamma, seed FROM tasks WHERE run_file = ?");
+    for (const std::string& file : files) {
+        task.reset();
+        task.bind(1, file);
+        if (task.step())
+            std::printf("  %s %s=%.6g Gamma=%.6g seed=%lld\n", task.getText(0).c_str(),
+                        task.getText(1).c_str(), task.getDouble(2), task.getDouble(3),
+                        static_cast<long long>(task.getInt(4)));
+        else
+            std::printf("  %s (no task of this database)\n", file.c_str());
+    }
 }
 
 void printFailures(ResultStore& store) {
@@ -323,6 +358,8 @@ void addStatusCommand(CLI::App& app) {
                 "all: wall time %s (the processes recorded in %zu of the %zu databases, side "
                 "by side counted once)\n",
                 formatDuration(wallTimeSeconds(all)).c_str(), recorded, stores.size());
+        for (ResultStore& store : stores)
+            printReruns(store);
         for (ResultStore& store : stores)
             printFailures(store);
     });

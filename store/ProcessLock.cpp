@@ -16,6 +16,15 @@ std::filesystem::path ProcessLock::lockPath(const std::filesystem::path& databas
     return database.string() + ".lock";
 }
 
+bool ProcessLock::isHeld(const std::filesystem::path& database) {
+    const std::filesystem::path path = lockPath(database);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    ::close(fd); // and with it the shared lock, if it was taken
+    return held;
+}
+
 ProcessLock::ProcessLock(const std::filesystem::path& database) {
     const std::filesystem::path path = lockPath(database);
     m_fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

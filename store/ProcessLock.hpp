@@ -15,6 +15,9 @@ public:
     ProcessLock& operator=(const ProcessLock&) = delete;
 
     static std::filesystem::path lockPath(const std::filesystem::path& database);
+    // Whether a process holds the lock of this database now. Creates nothing (a lock file that is
+    // not there is not held); takes a shared lock for a moment when none is held.
+    static bool isHeld(const std::filesystem::path& database);
 
 private:
     int m_fd = -1;

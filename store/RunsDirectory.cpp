@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "engine/Error.hpp"
+#include "store/ProcessLock.hpp"
 
 namespace jamsweep {
 
@@ -43,17 +44,6 @@ bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
     return std::filesystem::equivalent(a, b, ec) && !ec;
 }
 
-// Whether a process holds the database's lock (ProcessLock: an flock on "<db>.lock"). Creates
-// nothing: a lock file that is not there is not held.
-bool lockHeld(const std::filesystem::path& database) {
-    const std::string path = database.string() + ".lock";
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return false;
-    const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-    ::close(fd); // and with it the shared lock, if it was taken
-    return held;
-}
-
 // The stamp's database, if it has one that is alive and still uses this directory: the database
 // that keeps another one out.
 std::optional<std::filesystem::path> liveOwner(const std::filesystem::path& database) {
@@ -67,8 +57,8 @@ std::optional<std::filesystem::path> liveOwner(const std::filesystem::path& data
     std::filesystem::path owner(line);
     if (owner.is_relative()) owner = database.parent_path() / owner; // a stamp of 2026-12-16
     if (owner == stampedPath(database) || sameFile(owner, database))
-        return std::nullopt;                                            // this one
-    if (!existsOrThrow(owner) && !lockHeld(owner)) return std::nullopt; // gone
+        return std::nullopt;                                                       // this one
+    if (!existsOrThrow(owner) && !ProcessLock::isHeld(owner)) return std::nullopt; // gone
     // A copy of the directory brings its stamp along; the original database uses its own.
     if (!sameFile(runsDirectoryOf(owner), runsDirectoryOf(database))) return std::nullopt;
     return owner;

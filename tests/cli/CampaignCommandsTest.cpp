@@ -289,6 +289,46 @@ TEST(StatusCommand, CountsByStatus) {
     EXPECT_NE(o.out.find("       0        0        4        0"), std::string::npos) << o.out;
 }
 
+// A rerun of fill-correlations --rerun that waits in its <run file>.rerun is listed, with its task,
+// and said to be running while the database's rerun lock is held.
+TEST(StatusCommand, ListsTheRerunsThatWaitInTheirSideFiles) {
+    const fs::path d = freshDir("status-rerun");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    const std::string db = (d / "c.sqlite").string();
+    const Outcome none = sh("status " + db);
+    ASSERT_EQ(none.exit_code, 0) << none.out;
+    EXPECT_EQ(none.out.find(" of fill-correlations --rerun"), std::string::npos) << none.out;
+    std::string run_file;
+    {
+        jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+        auto st = ro.database().prepare(
+            "SELECT run_file FROM tasks WHERE nu = 0.64 AND gamma = 0.02 AND seed = 1");
+        ASSERT_TRUE(st.step());
+        run_file = st.getText(0);
+    }
+    fs::create_directories(d / "c.runs");
+    std::ofstream(d / "c.runs" / (run_file + ".rerun")) << "checkpoint";
+    std::ofstream(d / "c.runs" / "0123456789abcdef.h5.rerun") << "stray";
+    const Outcome stopped = sh("status " + db);
+    ASSERT_EQ(stopped.exit_code, 0) << stopped.out;
+    EXPECT_NE(stopped.out.find(db + ": 2 reruns of fill-correlations --rerun stopped (the same "
+                                    "command continues them), their checkpoints in"),
+              std::string::npos)
+        << stopped.out;
+    EXPECT_NE(stopped.out.find("\n  linear nu=0.64 Gamma=0.02 seed=1\n"), std::string::npos)
+        << stopped.out;
+    EXPECT_NE(stopped.out.find("  0123456789abcdef.h5 (no task of this database)"),
+              std::string::npos)
+        << stopped.out;
+    {
+        auto lock = jamsweep::rerunLock(d / "c.sqlite");
+        const Outcome running = sh("status " + db);
+        EXPECT_NE(running.out.find("2 reruns of fill-correlations --rerun running now"),
+                  std::string::npos)
+            << running.out;
+    }
+}
+
 // Several databases: a row per campaign, a total row, the particle-steps left (the cost of the
 // unfinished tasks, N strain / (Gamma dt) each), and a database named twice is counted once.
 // A failed task the next run retries (attempts below the file's max_attempts, 3 by default) is
