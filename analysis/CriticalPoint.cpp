@@ -15,16 +15,24 @@ std::string fmt(double v) {
     return numberText(v, "%g");
 }
 
+std::string commaList(const std::vector<double>& values) {
+    std::string s;
+    for (double v : values)
+        s += (s.empty() ? "" : ", ") + fmt(v);
+    return s;
+}
+
 // Only volume fractions with a usable point at every Gamma of the window take part, so that every
 // curvature and slope is measured over the same range (an unfinished campaign has gaps).
+// The volume fractions left out for a gap, with the Gammas they lack, go to `gaps`.
 std::vector<FlowCurveShape> shapes(const ModelTable& t, double lo, double hi,
-                                   ValueError StatePoint::*field) {
-    std::size_t window = 0;
+                                   ValueError StatePoint::*field, WindowGaps& gaps) {
+    std::vector<double> window;
     for (double g : t.gammas())
-        window += g >= lo * (1 - 1e-9) && g <= hi * (1 + 1e-9);
+        if (g >= lo * (1 - 1e-9) && g <= hi * (1 + 1e-9)) window.push_back(g);
     std::vector<FlowCurveShape> out;
     for (double nu : t.nus()) {
-        std::vector<double> x, y, sy;
+        std::vector<double> x, y, sy, have;
         for (const StatePoint& p : t.atNu(nu)) {
             const ValueError v = p.*field;
             if (p.gamma < lo * (1 - 1e-9) || p.gamma > hi * (1 + 1e-9)) continue;
@@ -33,8 +41,19 @@ std::vector<FlowCurveShape> shapes(const ModelTable& t, double lo, double hi,
             x.push_back(std::log(p.gamma));
             y.push_back(std::log(v.value));
             sy.push_back(v.error / v.value);
+            have.push_back(p.gamma);
         }
-        if (x.size() < 3 || x.size() < window) continue;
+        if (x.size() < window.size()) {
+            gaps.nus.push_back(nu);
+            for (double g : window)
+                if (std::none_of(have.begin(), have.end(),
+                                 [&](double h) { return sameGridValue(g, h); }) &&
+                    std::none_of(gaps.gammas.begin(), gaps.gammas.end(),
+                                 [&](double h) { return sameGridValue(g, h); }))
+                    gaps.gammas.push_back(g);
+            continue;
+        }
+        if (x.size() < 3) continue;
         FlowCurveShape s;
         s.nu = nu;
         s.points = static_cast<int>(x.size());
@@ -70,7 +89,8 @@ std::optional<std::pair<std::size_t, std::size_t>> signChange(const std::vector<
     return std::make_pair(first, last);
 }
 
-Crossing crossing(const std::vector<FlowCurveShape>& s, int neighbourhood, const char* what) {
+Crossing crossingOnShapes(const std::vector<FlowCurveShape>& s, int neighbourhood, const char* what,
+                          bool has_gaps) {
     Crossing c;
     if (s.size() < 2) {
         c.problem = std::string("fewer than two volume fractions have three or more ") + what +
@@ -90,7 +110,8 @@ Crossing crossing(const std::vector<FlowCurveShape>& s, int neighbourhood, const
         else
             c.problem = std::string("the curvature of ln ") + what +
                         " changes sign only from + to -" + over +
-                        " (the wrong way for jamming: noise, or a window too wide)";
+                        (has_gaps ? " (the wrong way for jamming)"
+                                  : " (the wrong way for jamming: noise, or a window too wide)");
         return c;
     }
     std::vector<double> x, y, sy;
@@ -118,6 +139,22 @@ Crossing crossing(const std::vector<FlowCurveShape>& s, int neighbourhood, const
     c.nu = f.x0 + d;
     const double var = (f.cov(0, 0) + d * d * f.cov(1, 1) + 2.0 * d * f.cov(0, 1)) / (b * b);
     c.nu_err = std::sqrt(std::max(0.0, var));
+    return c;
+}
+
+// What a "not found" leaves unsaid when the window has gaps: which volume fractions sat out.
+std::string gapsNote(const WindowGaps& gaps) {
+    if (gaps.nus.empty()) return "";
+    std::vector<double> gammas = gaps.gammas;
+    std::sort(gammas.begin(), gammas.end());
+    return "; left out for gaps in the window (an unfinished grid?): nu = " + commaList(gaps.nus) +
+           ", lacking a usable point at Gamma = " + commaList(gammas);
+}
+
+Crossing crossing(const std::vector<FlowCurveShape>& s, int neighbourhood, const char* what,
+                  const WindowGaps& gaps) {
+    Crossing c = crossingOnShapes(s, neighbourhood, what, !gaps.nus.empty());
+    if (!c.found) c.problem += gapsNote(gaps);
     return c;
 }
 
@@ -191,10 +228,10 @@ CriticalPoint findCriticalPoint(const ModelTable& table, const CriticalPointOpti
                      " is not above its lower end " + fmt(cp.gamma_lo) + ")";
         return cp;
     }
-    cp.sigma_shapes = shapes(table, cp.gamma_lo, cp.gamma_hi, &StatePoint::sigma);
-    cp.pi_shapes = shapes(table, cp.gamma_lo, cp.gamma_hi, &StatePoint::pi);
-    cp.from_sigma = crossing(cp.sigma_shapes, options.neighbourhood, "Sigma");
-    cp.from_pi = crossing(cp.pi_shapes, options.neighbourhood, "Pi");
+    cp.sigma_shapes = shapes(table, cp.gamma_lo, cp.gamma_hi, &StatePoint::sigma, cp.sigma_gaps);
+    cp.pi_shapes = shapes(table, cp.gamma_lo, cp.gamma_hi, &StatePoint::pi, cp.pi_gaps);
+    cp.from_sigma = crossing(cp.sigma_shapes, options.neighbourhood, "Sigma", cp.sigma_gaps);
+    cp.from_pi = crossing(cp.pi_shapes, options.neighbourhood, "Pi", cp.pi_gaps);
     const Crossing& s = cp.from_sigma;
     const Crossing& p = cp.from_pi;
     if (!s.found && !p.found) {

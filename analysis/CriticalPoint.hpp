@@ -35,6 +35,12 @@ struct FlowCurveShape {
     double slope = 0.0, slope_err = 0.0;         // straight-line exponent over the window
 };
 
+// The volume fractions a window leaves out because they lack a usable point at one of its Gammas,
+// and those Gammas (sorted).
+struct WindowGaps {
+    std::vector<double> nus, gammas;
+};
+
 struct Crossing {
     bool found = false;
     std::string problem; // why not found
@@ -53,6 +59,7 @@ struct CriticalPoint {
     std::string problem;
     double gamma_lo = 0.0, gamma_hi = 0.0; // the window
     std::vector<FlowCurveShape> sigma_shapes, pi_shapes;
+    WindowGaps sigma_gaps, pi_gaps; // left out of sigma_shapes, pi_shapes
     Crossing from_sigma, from_pi;
     double nu_c = 0.0, nu_c_err = 0.0;
     Exponent alpha, beta;

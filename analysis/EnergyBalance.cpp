@@ -35,6 +35,7 @@ EnergyBalance energyBalance(const ModelTable& table, std::optional<double> nu_c)
         nus.resize(2);
         std::sort(nus.begin(), nus.end());
     }
+    eb.near_nu_c = nu_c.has_value();
     eb.fit_nus = nus;
     std::vector<double> x, y, sx, sy;
     for (const EnergyBalancePoint& e : eb.points) {

@@ -21,6 +21,9 @@ struct EnergyBalancePoint {
 struct EnergyBalance {
     std::vector<EnergyBalancePoint> points;
     std::vector<double> fit_nus; // the volume fractions the exponent is fitted on
+    // Fitted on the two nearest nu_c, as the paper's Fig. 4 is; otherwise on every nu (no nu_c),
+    // which is not the paper's quantity.
+    bool near_nu_c = false;
     bool found = false;
     std::string problem;
     double exponent = 0.0, exponent_err = 0.0, prefactor = 0.0;

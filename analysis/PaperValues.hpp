@@ -8,7 +8,10 @@
 namespace jamsweep::analysis {
 
 struct PaperValues {
-    std::optional<double> alpha, beta, phi, energy_exponent;
+    // phi: the constant-pressure exponent of sigma/p ~ I^phi; phi_relation: the value the paper
+    // gives for 2 (alpha - beta) / (2 - beta) from its alpha and beta (the two differ for Hertz,
+    // where it gives no alpha or beta). energy_exponent: fitted at two nu near nu_c (Fig. 4).
+    std::optional<double> alpha, beta, phi, phi_relation, energy_exponent;
     std::vector<double> pressures; // the Pi* of the paper's sigma/p-I figure for this law
     std::string_view source;
     // A later measurement of alpha at the jamming density, with its error, and where it is from.
@@ -21,7 +24,8 @@ inline PaperValues paperValues(std::string_view law) {
     if (law == "linear") {
         // Sec. 3: alpha = 5/7, beta = 4/7; Sec. 4: phi = 1/5; Fig. 4: nu T^(3/2) ~ (Sigma
         // Gamma)^0.9; Fig. 1: Pi = 1.25e-3 and 5.4e-5.
-        v.alpha = 5.0 / 7.0, v.beta = 4.0 / 7.0, v.phi = 0.2, v.energy_exponent = 0.9;
+        v.alpha = 5.0 / 7.0, v.beta = 4.0 / 7.0, v.phi = 0.2, v.phi_relation = 0.2;
+        v.energy_exponent = 0.9;
         v.pressures = {1.25e-3, 5.4e-5};
         v.source = "paper Secs 3-4, Figs 1-4";
         // The first author's later stress exponent at the jamming density, 0.64(2).

@@ -163,16 +163,21 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
                             sigmas(c.alpha.value, e, *a.paper.later_alpha) + " (combined error)"});
         }
         row("β (Π ∝ Γ^β at ν_c)", c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.571");
-        row("φ = 2(α − β)/(2 − β)", c.phi, c.phi_err, a.paper.phi, "1/5");
+        row("φ = 2(α − β)/(2 − β)", c.phi, c.phi_err, a.paper.phi_relation, "1/5");
     } else {
         rows.push_back({"ν_c", "not found: " + c.problem, "", ""});
     }
     for (const FrictionFit& f : a.friction_fits) {
         const std::string q = "φ fitted on σ/p(I), Π = " + g(f.pi_target) + ", " + g(f.i_min) +
                               " ≤ I ≤ " + g(f.i_max) + " (" + std::to_string(f.points) + " points)";
-        if (f.found)
+        if (f.found) {
             row(q, f.phi, f.phi_err, a.paper.phi, "1/5");
-        else
+            // chi^2 says whether one power law describes the points (the error is Birge-scaled
+            // when it does not).
+            if (f.dof > 0)
+                rows.back().ours +=
+                    " (χ² = " + fmt("%.3g", f.chi2) + " for " + std::to_string(f.dof) + ")";
+        } else
             rows.push_back({q, "not fitted: " + f.problem, "", ""});
     }
     // The direct runs against the inversion, summed up: chi^2 of the deviations and the largest,
@@ -214,8 +219,14 @@ std::vector<ComparisonRow> comparisonRows(const ModelAnalysis& a) {
         std::string nus;
         for (double nu : a.energy.fit_nus)
             nus += (nus.empty() ? "" : ", ") + g(nu);
-        row("energy balance: ν T^{3/2} ∝ (ΣΓ)^p, ν = " + nus, a.energy.exponent,
-            a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
+        const std::string q = "energy balance: ν T^{3/2} ∝ (ΣΓ)^p, ν = " + nus;
+        if (a.energy.near_nu_c || !a.paper.energy_exponent)
+            row(q, a.energy.exponent, a.energy.exponent_err, a.paper.energy_exponent, "≈ 0.9");
+        else
+            rows.push_back({q, pm(a.energy.exponent, a.energy.exponent_err),
+                            "≈ 0.9 at two ν near ν_c: not compared (no ν_c in this window, so "
+                            "fitted on every ν)",
+                            ""});
         rows.push_back({"energy balance: ν T^{3/2} / (ΣΓ) over the same points",
                         fmt("%.3g", a.energy.ratio_min) + " to " + fmt("%.3g", a.energy.ratio_max),
                         "Eq. 7's ≃, a scaling: no constant given", ""});

@@ -58,7 +58,7 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                     versus(c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.5714").c_str());
         std::printf("  phi    %-20s %s   [2(alpha - beta)/(2 - beta)]\n",
                     pm(c.phi, c.phi_err).c_str(),
-                    versus(c.phi, c.phi_err, a.paper.phi, "1/5 = 0.2000").c_str());
+                    versus(c.phi, c.phi_err, a.paper.phi_relation, "1/5 = 0.2000").c_str());
         if (a.energy.found)
             std::printf(
                 "  energy balance exponent %s %s\n",
@@ -111,7 +111,8 @@ void printJson(const std::vector<ModelAnalysis>& all) {
         };
         opt("alpha", a.paper.alpha);
         opt("beta", a.paper.beta);
-        opt("phi", a.paper.phi);
+        opt("phi", a.paper.phi_relation); // the relation's, as "phi" above
+        opt("phi_constant_pressure", a.paper.phi);
         j.addJson("paper", paper.str());
         top.addJson(analysis::modelSlug(a.table.model, all), j.str());
     }

@@ -126,3 +126,35 @@ TEST(CriticalPoint, PhiRelationPropagatesErrors) {
                       (2 * h);
     EXPECT_NEAR(c.error, std::abs(fd) * 0.01, 1e-9);
 }
+
+TEST(CriticalPoint, VolumeFractionsLeftOutForGapsInTheWindowAreNamed) {
+    // The grid above nu_c lacks its slowest rate (a campaign still running): the default window
+    // keeps only nu <= 0.64, all below nu_c, and the message says which fractions sat out and
+    // which Gamma they lack, instead of only "nu_c lies above the grid".
+    const SyntheticModel m;
+    ModelTable t = syntheticTable(m, nullptr);
+    std::erase_if(t.points, [](const StatePoint& p) { return p.nu > 0.6425 && p.gamma < 2e-5; });
+    const CriticalPoint cp = findCriticalPoint(t);
+    EXPECT_FALSE(cp.found);
+    const std::vector<double> left_out{0.645, 0.65, 0.655, 0.66, 0.665, 0.67};
+    ASSERT_EQ(cp.sigma_gaps.nus.size(), left_out.size());
+    for (std::size_t i = 0; i < left_out.size(); ++i)
+        EXPECT_NEAR(cp.sigma_gaps.nus[i], left_out[i], 1e-12);
+    ASSERT_EQ(cp.sigma_gaps.gammas.size(), 1u);
+    EXPECT_NEAR(cp.sigma_gaps.gammas[0], 1e-5, 1e-15);
+    EXPECT_EQ(cp.pi_gaps.nus, cp.sigma_gaps.nus);
+    EXPECT_NE(cp.problem.find("above the grid; left out for gaps in the window (an unfinished "
+                              "grid?): nu = 0.645, 0.65, 0.655, 0.66, 0.665, 0.67, lacking a "
+                              "usable point at Gamma = 1e-05"),
+              std::string::npos)
+        << cp.problem;
+    // A window that starts above the gap has none and finds nu_c.
+    CriticalPointOptions o;
+    o.gamma_min = 3e-5;
+    const CriticalPoint above = findCriticalPoint(t, o);
+    ASSERT_TRUE(above.found) << above.problem;
+    EXPECT_TRUE(above.sigma_gaps.nus.empty());
+    EXPECT_NEAR(above.nu_c, m.nu_c, 1e-9);
+    // A complete grid has no gaps.
+    EXPECT_TRUE(findCriticalPoint(syntheticTable(m, nullptr)).sigma_gaps.nus.empty());
+}

@@ -27,6 +27,7 @@ TEST(EnergyBalance, RecoversAKnownExponentOnTheTwoNuNearestNuC) {
     const EnergyBalance eb = energyBalance(t, 0.643);
     ASSERT_TRUE(eb.found) << eb.problem;
     EXPECT_EQ(eb.fit_nus, (std::vector<double>{0.64, 0.645}));
+    EXPECT_TRUE(eb.near_nu_c);
     EXPECT_EQ(eb.fit_points, 8);
     EXPECT_NEAR(eb.exponent, 0.9, 1e-9);
     EXPECT_NEAR(eb.prefactor, 0.5, 1e-9);
@@ -36,4 +37,10 @@ TEST(EnergyBalance, RecoversAKnownExponentOnTheTwoNuNearestNuC) {
     EXPECT_NEAR(eb.ratio_max, 0.5 * std::pow(0.1 * std::pow(1e-5, 1.7), -0.1), 1e-9);
     EXPECT_NEAR(eb.ratio_min, 0.5 * std::pow(0.1 * std::pow(1e-2, 1.7), -0.1), 1e-9);
     EXPECT_EQ(eb.points.size(), 16u);
+    // Without nu_c every fraction is fitted, which is not the paper's near-nu_c quantity.
+    const EnergyBalance all = energyBalance(t, std::nullopt);
+    ASSERT_TRUE(all.found) << all.problem;
+    EXPECT_FALSE(all.near_nu_c);
+    EXPECT_EQ(all.fit_nus, (std::vector<double>{0.62, 0.64, 0.645, 0.66}));
+    EXPECT_EQ(all.fit_points, 16);
 }

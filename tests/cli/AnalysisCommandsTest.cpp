@@ -316,6 +316,65 @@ TEST(ReportCommand, SetsAlphaAgainstTheLaterMeasurementWithBothErrors) {
     EXPECT_NEAR(pull, (alpha - 0.64) / std::hypot(err, 0.02), 0.06);
 }
 
+TEST(ReportCommand, TheSummaryGivesTheFrictionFitsChiSquareAndTheGapsThatHideNuC) {
+    const fs::path out = freshDir("report-summary");
+    // At Pi* = 2e-3 the synthetic flow curves invert at three Gamma, with I from 2e-4 to 2e-3.
+    Outcome o = runJamsweep("report " + syntheticDatabase().string() + " --out " + out.string() +
+                            " --pi 2e-3 --i-min 1e-4 --i-max 1e-2");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    std::string text = jamsweep::test::slurp(out / "report.md");
+    // Each fitted phi carries the chi^2 and degrees of freedom of its CSV row.
+    std::ifstream csv(out / "linear-friction-fits.csv");
+    std::string line;
+    std::getline(csv, line); // pi_target,i_min,i_max,points,phi,phi_err,prefactor,chi2,dof,problem
+    int fitted = 0;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        for (std::string cell; std::getline(ss, cell, ',');)
+            f.push_back(cell);
+        if (f.size() < 9 || f[8].empty() || std::stoi(f[8]) <= 0) continue;
+        char chi2[64];
+        std::snprintf(chi2, sizeof chi2, "(χ² = %.3g for %d) | 1/5 |", std::stod(f[7]),
+                      std::stoi(f[8]));
+        EXPECT_NE(text.find(chi2), std::string::npos) << chi2 << "\n" << text;
+        ++fitted;
+    }
+    EXPECT_GE(fitted, 1) << text;
+    // nu_c found: the energy exponent is fitted near it and set against the paper's 0.9.
+    EXPECT_TRUE(std::regex_search(
+        text, std::regex("energy balance: ν T\\^\\{3/2\\} ∝ \\(ΣΓ\\)\\^p, ν = [0-9.]+, [0-9.]+ \\| "
+                         "[0-9.]+ ± [0-9.]+ \\| ≈ 0\\.9 \\| [-+][0-9.]+σ")))
+        << text;
+
+    // Without the slowest rate above nu_c (a campaign still running), the default window keeps
+    // only the fractions below nu_c: the summary names those left out and the Gamma they lack,
+    // and no longer sets an every-nu energy exponent against the paper's near-nu_c one.
+    const fs::path gaps = freshDir("report-gaps") / "gaps.sqlite";
+    fs::copy_file(syntheticDatabase(), gaps);
+    {
+        auto store = jamsweep::ResultStore::openForWriting(gaps);
+        store.database().exec("DELETE FROM task_results WHERE task_id IN (SELECT id FROM tasks "
+                              "WHERE nu > 0.6425 AND gamma < 2e-5)");
+        store.database().exec(
+            "UPDATE tasks SET status = 'pending' WHERE nu > 0.6425 AND gamma < 2e-5");
+    }
+    const fs::path out_gaps = freshDir("report-gaps-out");
+    o = runJamsweep("report " + gaps.string() + " --out " + out_gaps.string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    text = jamsweep::test::slurp(out_gaps / "report.md");
+    EXPECT_NE(text.find("| linear | ν_c | not found: the curvature of ln Sigma against ln Gamma "
+                        "does not change sign over nu = 0.62 .. 0.64: nu_c lies above the grid; "
+                        "left out for gaps in the window (an unfinished grid?): nu = 0.645, 0.65, "
+                        "0.655, 0.66, 0.665, 0.67, lacking a usable point at Gamma = 1e-05 |"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("≈ 0.9 at two ν near ν_c: not compared (no ν_c in this window, so fitted "
+                        "on every ν)"),
+              std::string::npos)
+        << text;
+}
+
 TEST(ReportCommand, DirectRunsGetTheirCsvAndTheFrictionFigure) {
     const fs::path out = freshDir("report-mixed");
     const Outcome o = runJamsweep("report " + mixedDatabase().string() + " --out " + out.string());
