@@ -1,7 +1,7 @@
 # Every command but run/resume is compiled once; RunCommand.cpp, the only file that differs
 # without the MPI backend (JAMSWEEP_HAVE_MPI, from jamsweep_sweep_mpi), once per binary.
 add_library(jamsweep_cli OBJECT main.cpp FillCorrelationsCommand.cpp FitCommand.cpp
-    InvertCommand.cpp QueryCommand.cpp
+    InvertCommand.cpp MachineDescription.cpp QueryCommand.cpp
     ReportCommand.cpp SimulateCommand.cpp SlurmCommand.cpp StatusCommand.cpp StopSignal.cpp
     TopUpCommand.cpp)
 target_link_libraries(jamsweep_cli PUBLIC jamsweep_sweep jamsweep_analysis jamsweep_engine

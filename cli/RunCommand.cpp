@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli/DatabaseArgument.hpp"
+#include "cli/MachineDescription.hpp"
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ProcessRecord.hpp"
@@ -79,23 +80,6 @@ std::string joinTargets(const std::vector<std::string>& targets) {
     for (const std::string& t : targets)
         out += (out.empty() ? "" : " ") + t;
     return out;
-}
-
-// The processor model and the CPUs this process may use, for the processes table: host names
-// (often just "vm") do not tell two machines apart. Empty where /proc/cpuinfo says nothing.
-std::string machineDescription() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line, model;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
-            model = line.substr(line.find(':') + 1);
-            model.erase(0, model.find_first_not_of(" \t"));
-            break;
-        }
-    const unsigned cpus = std::thread::hardware_concurrency();
-    if (model.empty() && cpus == 0) return "";
-    return (model.empty() ? std::string("unknown processor") : model) + ", " +
-           std::to_string(cpus) + (cpus == 1 ? " CPU" : " CPUs");
 }
 
 std::string hostName() {

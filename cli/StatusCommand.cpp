@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/DatabaseArgument.hpp"
+#include "cli/MachineDescription.hpp"
 #include "store/ProcessLock.hpp"
 #include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
@@ -25,23 +26,23 @@ namespace jamsweep::cli {
 namespace {
 
 // The ETA's rate: particle-steps per CPU-second of each law, over the kRateTasks most recently
-// finished tasks of that law in all the databases given. CPU time, unlike wall time, leaves out
-// the time a task waited for a core, and recent tasks ran on the machine that runs the campaigns
-// now (the rate of an earlier machine can differ several-fold).
+// finished tasks of that law in all the databases given, on this machine when it has finished at
+// least kRateTasksHere of them (the rate of another machine can differ several-fold: 7e6 on a
+// Xeon against 2.8e7 on an EPYC for the same tasks), else on any. CPU time, unlike wall time,
+// leaves out the time a task waited for a core.
 constexpr int kRateTasks = 20;
+constexpr int kRateTasksHere = 2;
 
-// Particle-steps done in `seconds` (CPU or wall) by `tasks` finished tasks.
+// Particle-steps done in `seconds` (CPU or wall) by `tasks` finished tasks; for a CPU rate,
+// whether they ran on this machine, and how many of the law's did when too few for that.
 struct LawRate {
     double cost = 0.0, seconds = 0.0;
     int tasks = 0;
+    bool here = false;
+    int tasks_here = 0;
 };
 
-std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores) {
-    std::vector<FinishedTaskTime> all;
-    for (ResultStore& store : stores) {
-        const std::vector<FinishedTaskTime> recent = store.recentFinishedTaskTimes(kRateTasks);
-        all.insert(all.end(), recent.begin(), recent.end());
-    }
+std::map<std::string, LawRate> sumRates(std::vector<FinishedTaskTime> all) {
     std::stable_sort(all.begin(), all.end(),
                      [](const auto& a, const auto& b) { return a.finished_at > b.finished_at; });
     std::map<std::string, LawRate> rates;
@@ -49,6 +50,29 @@ std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores) {
         LawRate& r = rates[t.law];
         if (r.tasks == kRateTasks) continue;
         r.cost += t.cost, r.seconds += t.cpu_s, ++r.tasks;
+    }
+    return rates;
+}
+
+std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores,
+                                        const std::string& machine) {
+    std::vector<FinishedTaskTime> any, here;
+    for (ResultStore& store : stores) {
+        const std::vector<FinishedTaskTime> recent = store.recentFinishedTaskTimes(kRateTasks);
+        any.insert(any.end(), recent.begin(), recent.end());
+        if (machine.empty()) continue;
+        const std::vector<FinishedTaskTime> mine =
+            store.recentFinishedTaskTimes(kRateTasks, machine);
+        here.insert(here.end(), mine.begin(), mine.end());
+    }
+    std::map<std::string, LawRate> rates = sumRates(std::move(any));
+    for (auto& [law, r] : sumRates(std::move(here))) {
+        if (r.tasks >= kRateTasksHere) {
+            r.here = true;
+            rates[law] = r;
+        } else {
+            rates[law].tasks_here = r.tasks;
+        }
     }
     return rates;
 }
@@ -268,7 +292,8 @@ void addStatusCommand(CLI::App& app) {
             stores.push_back(ResultStore::openForReading(path));
         std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
                     "failed", "left (p-steps)", "ETA");
-        const std::map<std::string, LawRate> rates = lawRates(stores);
+        const std::string machine = machineDescription();
+        const std::map<std::string, LawRate> rates = lawRates(stores, machine);
         // Every campaign first (the fallback rate pools the finished tasks of each law).
         struct Row {
             CampaignStatus s;
@@ -320,9 +345,15 @@ void addStatusCommand(CLI::App& app) {
         if (rows > 1) printRow("total", total, total_eta, total_retry);
         std::string measured;
         for (const auto& [law, r] : rates) {
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "%s%s %.3g (%d task%s)", measured.empty() ? "" : ", ",
-                          law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s");
+            char buf[200];
+            std::snprintf(buf, sizeof buf, "%s%s %.3g (%d task%s%s)", measured.empty() ? "" : ", ",
+                          law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s",
+                          r.here ? " on this machine"
+                          : machine.empty()
+                              ? ""
+                              : (", on other machines: " + std::to_string(r.tasks_here) +
+                                 " finished on this one")
+                                    .c_str());
             measured += buf;
         }
         const std::string from_checkpoints =
@@ -332,12 +363,13 @@ void addStatusCommand(CLI::App& app) {
         std::printf(
             "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
             "core%s at the particle-steps per CPU-second of the last %d finished tasks of each "
-            "law%s%s)\n",
+            "law, on this machine (%s) once it has finished %d%s%s)\n",
             total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
                                " failed ones the next run retries (attempts below max_attempts)")
                                   .c_str()
                             : "",
             from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", kRateTasks,
+            machine.empty() ? "unknown" : machine.c_str(), kRateTasksHere,
             measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
                                "on, and kept over a killed process from build 40c5ffa on)"
                              : (": " + measured).c_str(),

@@ -650,14 +650,24 @@ void ResultStore::markInterrupted(std::int64_t task, double wall_s, std::optiona
     tx.commit();
 }
 
-std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law) {
+std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law,
+                                                                   const std::string& machine) {
     std::vector<FinishedTaskTime> out;
     if (m_schema_version < 5) return out;
+    // A process's row ends at its last heartbeat (every 60 s) or its end; a task it finished
+    // after its last heartbeat, before it was killed, counts within 5 minutes of it.
+    const std::string on_machine =
+        machine.empty() ? std::string()
+                        : " AND EXISTS (SELECT 1 FROM processes p WHERE p.machine = ?2 AND "
+                          "julianday(t.finished_at) BETWEEN julianday(p.started_at) AND "
+                          "julianday(coalesce(p.ended_at, p.last_seen_at)) + 5.0 / 1440)";
     auto st = m_db->prepare(
-        "SELECT law, cost, cpu_s, finished_at FROM (SELECT law, cost, cpu_s, finished_at, "
-        "row_number() OVER (PARTITION BY law ORDER BY finished_at DESC, id DESC) AS k FROM tasks "
-        "WHERE status = 'done' AND cpu_s > 0) WHERE k <= ? ORDER BY finished_at DESC");
+        "SELECT law, cost, cpu_s, finished_at FROM (SELECT t.law, t.cost, t.cpu_s, "
+        "t.finished_at, row_number() OVER (PARTITION BY t.law ORDER BY t.finished_at DESC, t.id "
+        "DESC) AS k FROM tasks t WHERE t.status = 'done' AND t.cpu_s > 0" +
+        on_machine + ") WHERE k <= ?1 ORDER BY finished_at DESC");
     st.bind(1, static_cast<std::int64_t>(per_law));
+    if (!machine.empty()) st.bind(2, machine);
     while (st.step())
         out.push_back({st.getText(0), st.getDouble(1), st.getDouble(2), st.getText(3)});
     return out;

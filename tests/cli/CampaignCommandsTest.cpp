@@ -384,12 +384,49 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_TRUE(std::regex_search(o.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +2h00m\n")))
         << o.out;
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "linear %.3g (20 tasks)", left / 7200.0);
+    // None of them finished while a process of this machine ran the database (its one process,
+    // the run that made it, started after them): the rate is from any machine, and says so.
+    char rate[96];
+    std::snprintf(rate, sizeof rate,
+                  "linear %.3g (20 tasks, on other machines: 0 finished on this one)",
+                  left / 7200.0);
     EXPECT_NE(o.out.find(rate), std::string::npos) << o.out;
     EXPECT_EQ(o.out.find("wall-time rate"), std::string::npos) << o.out;
     EXPECT_TRUE(std::regex_search(sh("status " + db + " --threads 2").out,
                                   std::regex(left_re + " +1h00m\n")));
+
+    // Two copies finish, twice as fast, under a process of this machine (the one the run
+    // recorded: the tests run where they ran it) that was killed at 12:00, one of them 3 minutes
+    // after its last heartbeat; a third, faster still, 10 minutes after it, and a fourth under a
+    // process of another machine: those two are not this machine's. Two are enough: the ETA of
+    // task 1 is now 1 hour, at this machine's rate.
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        jamsweep::sql::Database& sq = store.database();
+        sq.exec("INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
+                "last_seen_at, machine) SELECT 'h', 1, 'v', 1, 'run', '2026-07-01T00:00:00Z', "
+                "'2026-07-01T12:00:00Z', machine FROM processes WHERE machine IS NOT NULL LIMIT 1;"
+                "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
+                "last_seen_at, ended_at, machine) VALUES ('h', 2, 'v', 1, 'run', "
+                "'2026-08-01T00:00:00Z', '2026-08-02T00:00:00Z', '2026-08-02T00:00:00Z', "
+                "'Other CPU, 64 CPUs');"
+                "UPDATE tasks SET finished_at = '2026-07-01T11:00:00Z', cpu_s = 3600 WHERE key "
+                "LIKE '%;copy=1';"
+                "UPDATE tasks SET finished_at = '2026-07-01T12:03:00Z', cpu_s = 3600 WHERE key "
+                "LIKE '%;copy=2';"
+                "UPDATE tasks SET finished_at = '2026-07-01T12:10:00Z', cpu_s = 1 WHERE key "
+                "LIKE '%;copy=3';"
+                "UPDATE tasks SET finished_at = '2026-08-01T12:00:00Z', cpu_s = 1 WHERE key "
+                "LIKE '%;copy=4';");
+        ASSERT_EQ(sq.queryInt("SELECT count(*) FROM processes WHERE pid = 1"), 1);
+    }
+    const Outcome here = sh("status " + db + " --threads 1");
+    ASSERT_EQ(here.exit_code, 0) << here.out;
+    EXPECT_TRUE(
+        std::regex_search(here.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +1h00m\n")))
+        << here.out;
+    std::snprintf(rate, sizeof rate, "linear %.3g (2 tasks on this machine)", left / 3600.0);
+    EXPECT_NE(here.out.find(rate), std::string::npos) << here.out;
 
     // No CPU times: the wall-time rate of the campaign's three finished tasks, marked.
     {
@@ -924,7 +961,7 @@ TEST(StatusCommand, TheRateIsPooledOverTheDatabasesAndTheTotalCarriesTheMarks) {
     EXPECT_TRUE(std::regex_search(o.out, std::regex("total +1 +0 +7 +0 +" + left_re + " +2h00m\n")))
         << o.out;
     char rate[32];
-    std::snprintf(rate, sizeof rate, "linear %.3g (20 tasks)", left / 7200.0);
+    std::snprintf(rate, sizeof rate, "linear %.3g (20 tasks, ", left / 7200.0);
     EXPECT_NE(o.out.find(rate), std::string::npos) << o.out;
     // b alone has only its own slow tasks: 1e4 times longer.
     EXPECT_EQ(sh("status " + b + " --threads 1").out.find("2h00m"), std::string::npos);
