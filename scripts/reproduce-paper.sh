@@ -124,6 +124,13 @@ if ((done_count == 0)); then
   exit 0
 fi
 "$j" report "${dbs[@]}" --out docs/results
+# The inversion's interpolation checked by leaving grid nodes out (reads the report's CSVs).
+if [[ -e docs/results/linear-direct.csv ]]; then
+  loo=(bench/inversion_leave_one_out.py --flow docs/results/linear-flow-curves.csv
+    --direct docs/results/linear-direct.csv)
+  { echo "# ${loo[*]}"; "${loo[@]}"; } > docs/results/inversion-leave-one-out.txt.tmp
+  mv docs/results/inversion-leave-one-out.txt.tmp docs/results/inversion-leave-one-out.txt
+fi
 # One section per pair of particle numbers that has a point finished at both.
 linear=(docs/results/paper-linear*.sqlite)
 : > docs/results/finite-size.txt.tmp
