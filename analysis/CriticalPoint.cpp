@@ -45,12 +45,11 @@ std::vector<FlowCurveShape> shapes(const ModelTable& t, double lo, double hi,
         }
         if (x.size() < window.size()) {
             gaps.nus.push_back(nu);
-            for (double g : window)
+            gaps.missing.emplace_back();
+            for (double g : window) // ascending, as t.gammas()
                 if (std::none_of(have.begin(), have.end(),
-                                 [&](double h) { return sameGridValue(g, h); }) &&
-                    std::none_of(gaps.gammas.begin(), gaps.gammas.end(),
                                  [&](double h) { return sameGridValue(g, h); }))
-                    gaps.gammas.push_back(g);
+                    gaps.missing.back().push_back(g);
             continue;
         }
         if (x.size() < 3) continue;
@@ -89,8 +88,8 @@ std::optional<std::pair<std::size_t, std::size_t>> signChange(const std::vector<
     return std::make_pair(first, last);
 }
 
-Crossing crossingOnShapes(const std::vector<FlowCurveShape>& s, int neighbourhood, const char* what,
-                          bool has_gaps) {
+Crossing crossingOnShapes(const std::vector<FlowCurveShape>& s, int neighbourhood,
+                          const char* what) {
     Crossing c;
     if (s.size() < 2) {
         c.problem = std::string("fewer than two volume fractions have three or more ") + what +
@@ -110,8 +109,7 @@ Crossing crossingOnShapes(const std::vector<FlowCurveShape>& s, int neighbourhoo
         else
             c.problem = std::string("the curvature of ln ") + what +
                         " changes sign only from + to -" + over +
-                        (has_gaps ? " (the wrong way for jamming)"
-                                  : " (the wrong way for jamming: noise, or a window too wide)");
+                        " (the wrong way for jamming: noise, or a window too wide)";
         return c;
     }
     std::vector<double> x, y, sy;
@@ -142,18 +140,27 @@ Crossing crossingOnShapes(const std::vector<FlowCurveShape>& s, int neighbourhoo
     return c;
 }
 
-// What a "not found" leaves unsaid when the window has gaps: which volume fractions sat out.
+// What a "not found" leaves unsaid when the window has gaps: which volume fractions sat out,
+// each run of them that lacks the same Gammas together.
 std::string gapsNote(const WindowGaps& gaps) {
     if (gaps.nus.empty()) return "";
-    std::vector<double> gammas = gaps.gammas;
-    std::sort(gammas.begin(), gammas.end());
-    return "; left out for gaps in the window (an unfinished grid?): nu = " + commaList(gaps.nus) +
-           ", lacking a usable point at Gamma = " + commaList(gammas);
+    std::string note = "; left out, lacking a usable point in the window:";
+    for (std::size_t i = 0; i < gaps.nus.size();) {
+        std::size_t j = i + 1;
+        while (j < gaps.nus.size() && gaps.missing[j] == gaps.missing[i])
+            ++j;
+        const std::vector<double> nus(gaps.nus.begin() + static_cast<std::ptrdiff_t>(i),
+                                      gaps.nus.begin() + static_cast<std::ptrdiff_t>(j));
+        note += (i == 0 ? " nu = " : "; nu = ") + commaList(nus) +
+                " (Gamma = " + commaList(gaps.missing[i]) + ")";
+        i = j;
+    }
+    return note;
 }
 
 Crossing crossing(const std::vector<FlowCurveShape>& s, int neighbourhood, const char* what,
                   const WindowGaps& gaps) {
-    Crossing c = crossingOnShapes(s, neighbourhood, what, !gaps.nus.empty());
+    Crossing c = crossingOnShapes(s, neighbourhood, what);
     if (!c.found) c.problem += gapsNote(gaps);
     return c;
 }

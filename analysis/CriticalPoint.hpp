@@ -35,10 +35,11 @@ struct FlowCurveShape {
     double slope = 0.0, slope_err = 0.0;         // straight-line exponent over the window
 };
 
-// The volume fractions a window leaves out because they lack a usable point at one of its Gammas,
-// and those Gammas (sorted).
+// The volume fractions a window leaves out because they lack a usable point at one of its
+// Gammas; missing[i]: the Gammas that nus[i] lacks, ascending.
 struct WindowGaps {
-    std::vector<double> nus, gammas;
+    std::vector<double> nus;
+    std::vector<std::vector<double>> missing;
 };
 
 struct Crossing {

@@ -71,8 +71,11 @@ std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& records,
             w.gamma_max = std::min(100.0 * lo, gammas.back()); // the measured end, as labelled
             a.windows.push_back(findCriticalPoint(a.table, w));
         }
-        a.energy = energyBalance(a.table, a.critical.found ? std::optional<double>(a.critical.nu_c)
-                                                           : std::nullopt);
+        // nu_c as soon as a crossing gave it, even where alpha or beta then failed.
+        const bool have_nu_c =
+            a.critical.found || a.critical.from_sigma.found || a.critical.from_pi.found;
+        a.energy = energyBalance(a.table,
+                                 have_nu_c ? std::optional<double>(a.critical.nu_c) : std::nullopt);
         if (options.invert && !options.pressures.empty()) a.pressures = options.pressures;
         if (options.invert && options.pressures.empty()) {
             a.pressures = a.paper.pressures;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 
+#include "analysis/NumberText.hpp"
 #include "cli/AnalysisArguments.hpp"
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
@@ -98,11 +99,19 @@ void printJson(const std::vector<ModelAnalysis>& all) {
         if (!c.found) j.add("problem", c.problem);
         j.addJson("nu_c_from_sigma", crossingJson(c.from_sigma));
         j.addJson("nu_c_from_pi", crossingJson(c.from_pi));
-        if (a.energy.found)
+        if (a.energy.found) {
+            // near_nu_c: on the two volume fractions nearest nu_c, as the paper's ~0.9; false:
+            // on every one (no nu_c), not the paper's quantity.
+            std::string nus;
+            for (double nu : a.energy.fit_nus)
+                nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%.17g");
             j.add("energy_exponent", a.energy.exponent)
-                .add("energy_exponent_err", a.energy.exponent_err);
-        else
+                .add("energy_exponent_err", a.energy.exponent_err)
+                .add("energy_near_nu_c", a.energy.near_nu_c)
+                .addJson("energy_fit_nus", "[" + nus + "]");
+        } else {
             j.addNull("energy_exponent").addNull("energy_exponent_err");
+        }
         j.addInteger("points", static_cast<std::int64_t>(a.table.points.size()));
         j.addInteger("points_above_3_percent", static_cast<std::int64_t>(a.imprecise().size()));
         JsonObject paper;

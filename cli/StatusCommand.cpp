@@ -18,6 +18,7 @@
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "store/RunFile.hpp"
+#include "store/UtcTime.hpp"
 #include "sweep/Campaign.hpp"
 #include "sweep/Progress.hpp"
 
@@ -52,6 +53,36 @@ std::map<std::string, LawRate> sumRates(std::vector<FinishedTaskTime> all) {
         r.cost += t.cost, r.seconds += t.cpu_s, ++r.tasks;
     }
     return rates;
+}
+
+// The machine whose rate the ETA takes: that of a process running the campaigns now (open, its
+// heartbeat within 5 minutes, not under MPI, whose row names only rank 0's machine), else this
+// one's (`status` may run on another host than the campaigns: a login node, say).
+struct RateMachine {
+    std::string machine;
+    const char* label = "this machine";
+};
+
+RateMachine rateMachine(std::vector<ResultStore>& stores) {
+    RateMachine r;
+    std::string seen;
+    const std::optional<std::int64_t> now = parseUtc(utcNow());
+    for (ResultStore& store : stores) {
+        if (store.schemaVersion() < 4) continue;
+        for (const ProcessEntry& p : listProcesses(store)) {
+            const std::optional<std::int64_t> beat = parseUtc(p.last_seen_at);
+            if (p.ended_at || !p.machine || p.machine->empty() || !beat || !now ||
+                *now - *beat > 300 || p.command.find("--mpi") != std::string::npos)
+                continue;
+            if (p.last_seen_at > seen) seen = p.last_seen_at, r.machine = *p.machine;
+        }
+    }
+    if (!r.machine.empty()) {
+        r.label = "the machine running them now";
+        return r;
+    }
+    r.machine = machineDescription();
+    return r;
 }
 
 std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores,
@@ -292,7 +323,8 @@ void addStatusCommand(CLI::App& app) {
             stores.push_back(ResultStore::openForReading(path));
         std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
                     "failed", "left (p-steps)", "ETA");
-        const std::string machine = machineDescription();
+        const RateMachine where = rateMachine(stores);
+        const std::string& machine = where.machine;
         const std::map<std::string, LawRate> rates = lawRates(stores, machine);
         // Every campaign first (the fallback rate pools the finished tasks of each law).
         struct Row {
@@ -348,12 +380,11 @@ void addStatusCommand(CLI::App& app) {
             char buf[200];
             std::snprintf(buf, sizeof buf, "%s%s %.3g (%d task%s%s)", measured.empty() ? "" : ", ",
                           law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s",
-                          r.here ? " on this machine"
-                          : machine.empty()
-                              ? ""
-                              : (", on other machines: " + std::to_string(r.tasks_here) +
-                                 " finished on this one")
-                                    .c_str());
+                          r.here            ? " on it"
+                          : machine.empty() ? ""
+                                            : (", on any machine: " + std::to_string(r.tasks_here) +
+                                               " ran whole on this one")
+                                                  .c_str());
             measured += buf;
         }
         const std::string from_checkpoints =
@@ -363,12 +394,12 @@ void addStatusCommand(CLI::App& app) {
         std::printf(
             "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
             "core%s at the particle-steps per CPU-second of the last %d finished tasks of each "
-            "law, on this machine (%s) once it has finished %d%s%s)\n",
+            "law, on %s (%s) once it has run %d whole%s%s)\n",
             total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
                                " failed ones the next run retries (attempts below max_attempts)")
                                   .c_str()
                             : "",
-            from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", kRateTasks,
+            from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", kRateTasks, where.label,
             machine.empty() ? "unknown" : machine.c_str(), kRateTasksHere,
             measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
                                "on, and kept over a killed process from build 40c5ffa on)"

@@ -654,13 +654,31 @@ std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law,
                                                                    const std::string& machine) {
     std::vector<FinishedTaskTime> out;
     if (m_schema_version < 5) return out;
-    // A process's row ends at its last heartbeat (every 60 s) or its end; a task it finished
-    // after its last heartbeat, before it was killed, counts within 5 minutes of it.
+    // A process's row ends at its last heartbeat (every 60 s) or its end: a task it finished
+    // after its last heartbeat, before it was killed, counts within 2 minutes of it. The task
+    // must have finished under a process of that machine and of no other (an MPI run's row names
+    // rank 0's machine, not the workers': it counts as another), and have run whole in its last
+    // segment: its CPU time, which a run continued from a checkpoint carries over from earlier
+    // segments (perhaps on another machine), fits in that segment's wall time.
+    const std::string under = "julianday(t.finished_at) BETWEEN julianday(%.started_at) AND "
+                              "julianday(coalesce(%.ended_at, %.last_seen_at)) + 2.0 / 1440";
+    auto within = [&](const std::string& alias) {
+        std::string s;
+        for (char c : under)
+            s += c == '%' ? alias : std::string(1, c);
+        return s;
+    };
     const std::string on_machine =
-        machine.empty() ? std::string()
-                        : " AND EXISTS (SELECT 1 FROM processes p WHERE p.machine = ?2 AND "
-                          "julianday(t.finished_at) BETWEEN julianday(p.started_at) AND "
-                          "julianday(coalesce(p.ended_at, p.last_seen_at)) + 5.0 / 1440)";
+        machine.empty()
+            ? std::string()
+            : " AND EXISTS (SELECT 1 FROM processes p WHERE p.machine = ?2 AND p.command NOT "
+              "LIKE '%--mpi%' AND " +
+                  within("p") +
+                  ") AND NOT EXISTS (SELECT 1 FROM processes q WHERE (q.machine IS NOT ?2 OR "
+                  "q.command LIKE '%--mpi%') AND " +
+                  within("q") +
+                  ") AND t.started_at IS NOT NULL AND t.cpu_s <= (julianday(t.finished_at) - "
+                  "julianday(t.started_at)) * 86400 + 60";
     auto st = m_db->prepare(
         "SELECT law, cost, cpu_s, finished_at FROM (SELECT t.law, t.cost, t.cpu_s, "
         "t.finished_at, row_number() OVER (PARTITION BY t.law ORDER BY t.finished_at DESC, t.id "

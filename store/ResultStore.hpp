@@ -123,9 +123,9 @@ public:
                          std::optional<double> run_cpu_s = std::nullopt);
     // The done tasks with a known CPU time, the `per_law` most recently finished of each law
     // (none before schema 5), newest first. With a machine (as processes.machine records it),
-    // only those that finished while a process of that machine ran this database (to within 5
-    // minutes of its last heartbeat): a rate measured on another machine can differ
-    // several-fold.
+    // only those that ran whole on it: finished under a process of that machine (not under MPI)
+    // and of no other, in one segment (not continued from an earlier one's checkpoint). A rate
+    // measured on another machine can differ several-fold.
     std::vector<FinishedTaskTime> recentFinishedTaskTimes(int per_law,
                                                           const std::string& machine = "");
 

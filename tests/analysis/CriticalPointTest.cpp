@@ -140,14 +140,25 @@ TEST(CriticalPoint, VolumeFractionsLeftOutForGapsInTheWindowAreNamed) {
     ASSERT_EQ(cp.sigma_gaps.nus.size(), left_out.size());
     for (std::size_t i = 0; i < left_out.size(); ++i)
         EXPECT_NEAR(cp.sigma_gaps.nus[i], left_out[i], 1e-12);
-    ASSERT_EQ(cp.sigma_gaps.gammas.size(), 1u);
-    EXPECT_NEAR(cp.sigma_gaps.gammas[0], 1e-5, 1e-15);
+    for (const std::vector<double>& missing : cp.sigma_gaps.missing) {
+        ASSERT_EQ(missing.size(), 1u);
+        EXPECT_NEAR(missing[0], 1e-5, 1e-15);
+    }
     EXPECT_EQ(cp.pi_gaps.nus, cp.sigma_gaps.nus);
-    EXPECT_NE(cp.problem.find("above the grid; left out for gaps in the window (an unfinished "
-                              "grid?): nu = 0.645, 0.65, 0.655, 0.66, 0.665, 0.67, lacking a "
-                              "usable point at Gamma = 1e-05"),
+    EXPECT_NE(cp.problem.find("above the grid; left out, lacking a usable point in the window: "
+                              "nu = 0.645, 0.65, 0.655, 0.66, 0.665, 0.67 (Gamma = 1e-05)"),
               std::string::npos)
         << cp.problem;
+    // One more fraction without its two slowest rates is named apart, with both.
+    ModelTable fewer = t;
+    std::erase_if(fewer.points, [](const StatePoint& p) {
+        return std::abs(p.nu - 0.62) < 1e-9 && p.gamma < 4e-5;
+    });
+    const CriticalPoint two = findCriticalPoint(fewer);
+    EXPECT_NE(two.problem.find("window: nu = 0.62 (Gamma = 1e-05, 3.16228e-05); nu = 0.645, 0.65, "
+                               "0.655, 0.66, 0.665, 0.67 (Gamma = 1e-05)"),
+              std::string::npos)
+        << two.problem;
     // A window that starts above the gap has none and finds nu_c.
     CriticalPointOptions o;
     o.gamma_min = 3e-5;

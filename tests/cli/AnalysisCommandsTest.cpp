@@ -146,6 +146,10 @@ TEST(FitCommand, RecoversTheSyntheticModelFromADatabase) {
     EXPECT_NEAR(jsonNumber(o.out, "phi"), 0.2, 1e-6);
     for (const char* key : {"nu_c_err", "alpha_err", "beta_err", "phi_err"})
         EXPECT_TRUE(std::isfinite(jsonNumber(o.out, key))) << key;
+    // nu_c found: the energy exponent is the one on the two fractions nearest it.
+    EXPECT_NE(o.out.find("\"energy_near_nu_c\": true, \"energy_fit_nus\": [0.64"),
+              std::string::npos)
+        << o.out;
     const Outcome table = runJamsweep("fit " + syntheticDatabase().string());
     ASSERT_EQ(table.exit_code, 0) << table.out;
     EXPECT_NE(table.out.find("paper 5/7"), std::string::npos) << table.out;
@@ -365,8 +369,8 @@ TEST(ReportCommand, TheSummaryGivesTheFrictionFitsChiSquareAndTheGapsThatHideNuC
     text = jamsweep::test::slurp(out_gaps / "report.md");
     EXPECT_NE(text.find("| linear | ν_c | not found: the curvature of ln Sigma against ln Gamma "
                         "does not change sign over nu = 0.62 .. 0.64: nu_c lies above the grid; "
-                        "left out for gaps in the window (an unfinished grid?): nu = 0.645, 0.65, "
-                        "0.655, 0.66, 0.665, 0.67, lacking a usable point at Gamma = 1e-05 |"),
+                        "left out, lacking a usable point in the window: nu = 0.645, 0.65, "
+                        "0.655, 0.66, 0.665, 0.67 (Gamma = 1e-05) |"),
               std::string::npos)
         << text;
     EXPECT_NE(text.find("≈ 0.9 at two ν near ν_c: not compared (no ν_c in this window, so fitted "

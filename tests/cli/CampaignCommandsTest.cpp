@@ -14,6 +14,7 @@
 #include "RunBinary.hpp"
 #include "store/ResultStore.hpp"
 #include "store/RunFile.hpp"
+#include "store/UtcTime.hpp"
 #include "sweep/CorrelationRerun.hpp"
 
 namespace fs = std::filesystem;
@@ -388,18 +389,18 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
     // the run that made it, started after them): the rate is from any machine, and says so.
     char rate[96];
     std::snprintf(rate, sizeof rate,
-                  "linear %.3g (20 tasks, on other machines: 0 finished on this one)",
-                  left / 7200.0);
+                  "linear %.3g (20 tasks, on any machine: 0 ran whole on this one)", left / 7200.0);
     EXPECT_NE(o.out.find(rate), std::string::npos) << o.out;
     EXPECT_EQ(o.out.find("wall-time rate"), std::string::npos) << o.out;
     EXPECT_TRUE(std::regex_search(sh("status " + db + " --threads 2").out,
                                   std::regex(left_re + " +1h00m\n")));
 
-    // Two copies finish, twice as fast, under a process of this machine (the one the run
-    // recorded: the tests run where they ran it) that was killed at 12:00, one of them 3 minutes
-    // after its last heartbeat; a third, faster still, 10 minutes after it, and a fourth under a
-    // process of another machine: those two are not this machine's. Two are enough: the ETA of
-    // task 1 is now 1 hour, at this machine's rate.
+    // Two copies run whole, twice as fast, under a process of this machine (the one the run
+    // recorded: the tests run where they ran it) that was killed at 12:00, one of them finishing
+    // a minute after its last heartbeat. Not this machine's: a third, faster still, finished 10
+    // minutes after it; a fourth under a process of another machine; a fifth that finished under
+    // this machine's process but was continued from a checkpoint (its CPU time, carried over,
+    // exceeds its last segment). Two are enough: the ETA of task 1 is now 1 hour.
     {
         jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
         jamsweep::sql::Database& sq = store.database();
@@ -410,14 +411,16 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
                 "last_seen_at, ended_at, machine) VALUES ('h', 2, 'v', 1, 'run', "
                 "'2026-08-01T00:00:00Z', '2026-08-02T00:00:00Z', '2026-08-02T00:00:00Z', "
                 "'Other CPU, 64 CPUs');"
-                "UPDATE tasks SET finished_at = '2026-07-01T11:00:00Z', cpu_s = 3600 WHERE key "
-                "LIKE '%;copy=1';"
-                "UPDATE tasks SET finished_at = '2026-07-01T12:03:00Z', cpu_s = 3600 WHERE key "
-                "LIKE '%;copy=2';"
-                "UPDATE tasks SET finished_at = '2026-07-01T12:10:00Z', cpu_s = 1 WHERE key "
-                "LIKE '%;copy=3';"
-                "UPDATE tasks SET finished_at = '2026-08-01T12:00:00Z', cpu_s = 1 WHERE key "
-                "LIKE '%;copy=4';");
+                "UPDATE tasks SET started_at = '2026-07-01T10:00:00Z', finished_at = "
+                "'2026-07-01T11:00:00Z', cpu_s = 3600 WHERE key LIKE '%;copy=1';"
+                "UPDATE tasks SET started_at = '2026-07-01T11:01:00Z', finished_at = "
+                "'2026-07-01T12:01:00Z', cpu_s = 3600 WHERE key LIKE '%;copy=2';"
+                "UPDATE tasks SET started_at = '2026-07-01T12:09:00Z', finished_at = "
+                "'2026-07-01T12:10:00Z', cpu_s = 1 WHERE key LIKE '%;copy=3';"
+                "UPDATE tasks SET started_at = '2026-08-01T11:59:00Z', finished_at = "
+                "'2026-08-01T12:00:00Z', cpu_s = 1 WHERE key LIKE '%;copy=4';"
+                "UPDATE tasks SET started_at = '2026-07-01T11:30:00Z', finished_at = "
+                "'2026-07-01T11:40:00Z', cpu_s = 1200 WHERE key LIKE '%;copy=5';");
         ASSERT_EQ(sq.queryInt("SELECT count(*) FROM processes WHERE pid = 1"), 1);
     }
     const Outcome here = sh("status " + db + " --threads 1");
@@ -425,8 +428,31 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
     EXPECT_TRUE(
         std::regex_search(here.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +1h00m\n")))
         << here.out;
-    std::snprintf(rate, sizeof rate, "linear %.3g (2 tasks on this machine)", left / 3600.0);
+    std::snprintf(rate, sizeof rate, "linear %.3g (2 tasks on it)", left / 3600.0);
     EXPECT_NE(here.out.find(rate), std::string::npos) << here.out;
+    EXPECT_NE(here.out.find("on this machine ("), std::string::npos) << here.out;
+
+    // A process of another machine running the database now (its heartbeat a minute old): the
+    // ETA is at that machine's rate, from the two tasks it ran whole (4 times as fast again).
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
+        const std::string beat = jamsweep::utcNow();
+        store.database().exec(
+            "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
+            "last_seen_at, machine) VALUES ('login', 3, 'v', 1, 'run', '2026-09-01T00:00:00Z', '" +
+            beat +
+            "', 'Fast CPU, 8 CPUs');"
+            "UPDATE tasks SET started_at = '2026-09-01T01:00:00Z', finished_at = "
+            "'2026-09-01T01:15:00Z', cpu_s = 900 WHERE key LIKE '%;copy=6' OR key LIKE "
+            "'%;copy=7';");
+    }
+    const Outcome now = sh("status " + db + " --threads 1");
+    ASSERT_EQ(now.exit_code, 0) << now.out;
+    EXPECT_TRUE(
+        std::regex_search(now.out, std::regex("small +1 +0 +3 +0 +" + left_re + " +15m00s\n")))
+        << now.out;
+    EXPECT_NE(now.out.find("on the machine running them now (Fast CPU, 8 CPUs)"), std::string::npos)
+        << now.out;
 
     // No CPU times: the wall-time rate of the campaign's three finished tasks, marked.
     {
