@@ -213,16 +213,31 @@ void printReruns(ResultStore& store) {
             ? "CASE WHEN ensemble = 'constant-pressure' THEN 'Pi*' ELSE 'nu' END, "
               "CASE WHEN ensemble = 'constant-pressure' THEN pi_target ELSE nu END"
             : "'nu', nu";
-    auto task = store.database().prepare("SELECT law, " + point +
-                                         ", gamma, seed FROM tasks WHERE run_file = ?");
+    auto task = store.database().prepare(
+        "SELECT law, " + point + ", gamma, seed, key, n, cost FROM tasks WHERE run_file = ?");
     for (const std::string& file : files) {
         task.reset();
         task.bind(1, file);
-        if (task.step())
-            std::printf("  %s %s=%.6g Gamma=%.6g seed=%lld\n", task.getText(0).c_str(),
+        if (task.step()) {
+            // How far it is: its checkpoint's step against the task's steps (cost / N). A file
+            // being written that cannot be read now says nothing.
+            std::string done;
+            try {
+                const RunFileProgress p = RunFile::readProgress(runs / (file + ".rerun"));
+                const double steps = task.getDouble(7) / static_cast<double>(task.getInt(6));
+                if (p.task_key == task.getText(5) && p.checkpoint_step && steps > 0) {
+                    char buf[96];
+                    std::snprintf(buf, sizeof buf, ", checkpoint at step %.3g of %.3g (%.0f%%)",
+                                  static_cast<double>(*p.checkpoint_step), steps,
+                                  100.0 * static_cast<double>(*p.checkpoint_step) / steps);
+                    done = buf;
+                }
+            } catch (const Error&) {
+            }
+            std::printf("  %s %s=%.6g Gamma=%.6g seed=%lld%s\n", task.getText(0).c_str(),
                         task.getText(1).c_str(), task.getDouble(2), task.getDouble(3),
-                        static_cast<long long>(task.getInt(4)));
-        else
+                        static_cast<long long>(task.getInt(4)), done.c_str());
+        } else
             std::printf("  %s (no task of this database)\n", file.c_str());
     }
 }

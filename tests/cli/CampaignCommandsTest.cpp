@@ -328,6 +328,30 @@ TEST(StatusCommand, ListsTheRerunsThatWaitInTheirSideFiles) {
                   std::string::npos)
             << running.out;
     }
+    // A side file with a checkpoint a quarter of the way says how far the rerun is (its step
+    // against the task's cost / N); one of another task, or unreadable, says nothing.
+    double cost = 0;
+    std::int64_t n = 0;
+    {
+        jamsweep::ResultStore ro = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+        auto st = ro.database().prepare("SELECT cost, n FROM tasks WHERE run_file = ?");
+        st.bind(1, run_file);
+        ASSERT_TRUE(st.step());
+        cost = st.getDouble(0), n = st.getInt(1);
+    }
+    jamsweep::RunFileContents c =
+        jamsweep::RunFile::read(smallCampaign() / "small.runs" / run_file);
+    ASSERT_TRUE(c.checkpoint.has_value());
+    const double steps = cost / static_cast<double>(n);
+    c.checkpoint->step = static_cast<std::uint64_t>(steps) / 4;
+    jamsweep::RunFile::write(d / "c.runs" / (run_file + ".rerun"), c.parameters, c.series,
+                             &*c.checkpoint);
+    const Outcome progress = sh("status " + db);
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "\n  linear nu=0.64 Gamma=0.02 seed=1, checkpoint at step %.3g of %.3g (25%%)\n",
+                  static_cast<double>(c.checkpoint->step), steps);
+    EXPECT_NE(progress.out.find(line), std::string::npos) << line << progress.out;
 }
 
 // Several databases: a row per campaign, a total row, the particle-steps left (the cost of the
