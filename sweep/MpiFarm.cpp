@@ -297,8 +297,9 @@ SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOp
             handle(*m);
             busy = true;
         }
-        // Longest first, to the worker with the most free slots.
-        while (!stopping && next < tasks.size()) {
+        // Longest first, to the worker with the most free slots; none once a stop is asked for
+        // (a signal that came while the messages above were handled: the next pass says so).
+        while (!stopping && next < tasks.size() && !(opt.stop && opt.stop->load())) {
             State::Worker* best = nullptr;
             std::size_t best_rank = 0;
             for (std::size_t r = 1; r < s.workers.size(); ++r) {
@@ -370,8 +371,11 @@ int serveFarm(const FarmOptions& options) {
     try {
         for (;;) {
             bool busy = false;
+            // This rank's own signal first: a task assigned after it is given back untouched.
+            if (options.stop && options.stop->load()) stop = true;
             while (auto m = tryReceive(0)) {
                 busy = true;
+                if (options.stop && options.stop->load()) stop = true;
                 if (m->tag == FarmTag::Stop) {
                     stop = true;
                 } else if (m->tag == FarmTag::Shutdown) {

@@ -259,26 +259,46 @@ TEST(MpiFarm, SilentWorkerIsGivenUpAndItsTasksResumeWithoutMpi) {
     test::expectBitwiseEqual(test::taskResults(db), ref, 8);
 }
 
+// Tasks four times as long as the fault campaign's (about 4 s each here): the signal that mpirun
+// passes on must reach the ranks while the first tasks still run, also on a loaded machine, where
+// the fault campaign's 1 s tasks could finish first and leave nothing to resume.
+const char* kLongTasks = R"toml(
+[campaign]
+name = "mpi-term"
+[model]
+n = 256
+[run]
+equilibrate_strain = 0.3
+production_strain = 6.0
+seeds = [1, 2]
+checkpoint_interval_s = 0.1
+[grid]
+nu = [0.63]
+gamma = [2e-3, 4e-3]
+)toml";
+
 TEST(MpiFarm, SigtermToMpirunCheckpointsAndTheRerunResumes) {
-    const auto& ref = faultsReference();
-    const fs::path dir = makeCampaign("term", kFaults);
+    const fs::path ref_dir = makeCampaign("term-reference", kLongTasks);
+    ASSERT_EQ(runWithoutMpi(ref_dir, "2"), 0) << slurp(ref_dir / "log.txt");
+    const auto ref = test::taskResults(ref_dir / "mpi-term.sqlite");
+    const fs::path dir = makeCampaign("term", kLongTasks);
     const pid_t job = spawnMpi(dir);
     ASSERT_GT(workerPid(dir / "log.txt", 2), 0) << slurp(dir / "log.txt");
-    ASSERT_TRUE(waitForFirstCheckpoint(dir, job));
+    ASSERT_TRUE(waitForFirstCheckpoint(dir, job, "mpi-term"));
     ASSERT_EQ(kill(job, SIGTERM), 0);
     EXPECT_NE(waitExit(job), 0);
     const std::string log = slurp(dir / "log.txt");
     // mpirun passes the signal on: the ranks checkpoint and rank 0 says how to resume.
     EXPECT_NE(log.find("stopping: checkpointing"), std::string::npos) << log;
     EXPECT_NE(log.find("Resume with"), std::string::npos) << log;
-    const fs::path db = dir / "mpi-faults.sqlite";
+    const fs::path db = dir / "mpi-term.sqlite";
     EXPECT_EQ(count(db, "status = 'running'"), 0) << log;
-    EXPECT_LT(count(db, "status = 'done'"), 8);
+    EXPECT_LT(count(db, "status = 'done'"), 4);
     EXPECT_NE(log.find("checkpointed"), std::string::npos) << log;
     ASSERT_EQ(waitExit(spawnMpi(dir)), 0) << slurp(dir / "log.txt");
     const std::string rerun = slurp(dir / "log.txt").substr(log.size());
     EXPECT_NE(rerun.find("resumed from a checkpoint"), std::string::npos) << rerun;
-    test::expectBitwiseEqual(test::taskResults(db), ref, 8);
+    test::expectBitwiseEqual(test::taskResults(db), ref, 4);
 }
 
 // Several databases in one job: their tasks share the workers, and each outcome lands in its own
