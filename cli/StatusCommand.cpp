@@ -27,10 +27,10 @@ namespace jamsweep::cli {
 namespace {
 
 // The ETA's rate: particle-steps per CPU-second of each law, over the kRateTasks most recently
-// finished tasks of that law in all the databases given, on this machine when it has finished at
-// least kRateTasksHere of them (the rate of another machine can differ several-fold: 7e6 on a
-// Xeon against 2.8e7 on an EPYC for the same tasks), else on any. CPU time, unlike wall time,
-// leaves out the time a task waited for a core.
+// finished tasks of that law in all the databases given, on the machine running the campaigns
+// (rateMachine) once it has run at least kRateTasksHere of them whole (the rate of another machine
+// can differ several-fold: 7e6 on a Xeon against 2.8e7 on an EPYC for the same tasks), else on any.
+// CPU time, unlike wall time, leaves out the time a task waited for a core.
 constexpr int kRateTasks = 20;
 constexpr int kRateTasksHere = 2;
 
@@ -193,6 +193,15 @@ std::pair<std::vector<std::int64_t>, double> checkpointed(ResultStore& store,
     return {tasks, steps};
 }
 
+// The two columns that name a task's state point, its name and its value: nu, or for a
+// constant-pressure task its target pressure (`pi_label`; a v1 database has none). `t` prefixes
+// the columns ("t." for a table alias).
+std::string pointColumns(ResultStore& store, const std::string& t, const std::string& pi_label) {
+    if (store.schemaVersion() < 2) return "'nu', " + t + "nu";
+    const std::string cp = "CASE WHEN " + t + "ensemble = 'constant-pressure' THEN ";
+    return cp + "'" + pi_label + "' ELSE 'nu' END, " + cp + t + "pi_target ELSE " + t + "nu END";
+}
+
 // The reruns of `fill-correlations --rerun` that wait in <run file>.rerun (stopped, to be
 // continued by the same command) or are running now (the database's rerun lock is held).
 void printReruns(ResultStore& store) {
@@ -208,13 +217,9 @@ void printReruns(ResultStore& store) {
                 store.path().string().c_str(), files.size(), files.size() == 1 ? "" : "s",
                 running ? "running now" : "stopped (the same command continues them)",
                 files.size() == 1 ? "its checkpoint" : "their checkpoints", runs.string().c_str());
-    const std::string point =
-        store.schemaVersion() >= 2
-            ? "CASE WHEN ensemble = 'constant-pressure' THEN 'Pi*' ELSE 'nu' END, "
-              "CASE WHEN ensemble = 'constant-pressure' THEN pi_target ELSE nu END"
-            : "'nu', nu";
-    auto task = store.database().prepare(
-        "SELECT law, " + point + ", gamma, seed, key, n, cost FROM tasks WHERE run_file = ?");
+    auto task =
+        store.database().prepare("SELECT law, " + pointColumns(store, "", "Pi*") +
+                                 ", gamma, seed, key, n, cost FROM tasks WHERE run_file = ?");
     for (const std::string& file : files) {
         task.reset();
         task.bind(1, file);
@@ -243,14 +248,8 @@ void printReruns(ResultStore& store) {
 }
 
 void printFailures(ResultStore& store) {
-    // A constant-pressure task is named by its Pi (a v1 database has none).
-    const std::string point =
-        store.schemaVersion() >= 2
-            ? "CASE WHEN t.ensemble = 'constant-pressure' THEN 'Pi' ELSE 'nu' END, "
-              "CASE WHEN t.ensemble = 'constant-pressure' THEN t.pi_target ELSE t.nu END"
-            : "'nu', t.nu";
     auto failures = store.database().prepare(
-        "SELECT t.law, " + point +
+        "SELECT t.law, " + pointColumns(store, "t.", "Pi") +
         ", t.gamma, t.seed, t.error, t.status FROM tasks t WHERE t.error IS NOT NULL AND "
         "t.status = 'failed' ORDER BY t.id LIMIT 10");
     bool header = false;

@@ -660,13 +660,9 @@ std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law,
     // rank 0's machine, not the workers': it counts as another), and have run whole in its last
     // segment: its CPU time, which a run continued from a checkpoint carries over from earlier
     // segments (perhaps on another machine), fits in that segment's wall time.
-    const std::string under = "julianday(t.finished_at) BETWEEN julianday(%.started_at) AND "
-                              "julianday(coalesce(%.ended_at, %.last_seen_at)) + 2.0 / 1440";
-    auto within = [&](const std::string& alias) {
-        std::string s;
-        for (char c : under)
-            s += c == '%' ? alias : std::string(1, c);
-        return s;
+    auto within = [](const std::string& p) {
+        return "julianday(t.finished_at) BETWEEN julianday(" + p + ".started_at) AND julianday(" +
+               "coalesce(" + p + ".ended_at, " + p + ".last_seen_at)) + 2.0 / 1440";
     };
     const std::string on_machine =
         machine.empty()

@@ -371,10 +371,9 @@ int serveFarm(const FarmOptions& options) {
     try {
         for (;;) {
             bool busy = false;
-            // This rank's own signal first: a task assigned after it is given back untouched.
-            if (options.stop && options.stop->load()) stop = true;
             while (auto m = tryReceive(0)) {
                 busy = true;
+                // This rank's own signal first: a task assigned after it goes back untouched.
                 if (options.stop && options.stop->load()) stop = true;
                 if (m->tag == FarmTag::Stop) {
                     stop = true;
