@@ -259,9 +259,10 @@ TEST(MpiFarm, SilentWorkerIsGivenUpAndItsTasksResumeWithoutMpi) {
     test::expectBitwiseEqual(test::taskResults(db), ref, 8);
 }
 
-// Tasks four times as long as the fault campaign's (about 4 s each here): the signal that mpirun
-// passes on must reach the ranks while the first tasks still run, also on a loaded machine, where
-// the fault campaign's 1 s tasks could finish first and leave nothing to resume.
+// Twelve tasks, each four times as long as the fault campaign's (0.5-1 s on an EPYC, about 4 s on
+// the Xeon): the signal that mpirun passes on must reach the ranks while tasks still run, also on a
+// loaded machine. With four tasks, a loaded EPYC finished all of them (1.2 s) before the forwarded
+// SIGTERM arrived, leaving nothing to resume; twelve leave five rounds of two after the first.
 const char* kLongTasks = R"toml(
 [campaign]
 name = "mpi-term"
@@ -270,7 +271,7 @@ n = 256
 [run]
 equilibrate_strain = 0.3
 production_strain = 6.0
-seeds = [1, 2]
+seeds = [1, 2, 3, 4, 5, 6]
 checkpoint_interval_s = 0.1
 [grid]
 nu = [0.63]
@@ -293,12 +294,12 @@ TEST(MpiFarm, SigtermToMpirunCheckpointsAndTheRerunResumes) {
     EXPECT_NE(log.find("Resume with"), std::string::npos) << log;
     const fs::path db = dir / "mpi-term.sqlite";
     EXPECT_EQ(count(db, "status = 'running'"), 0) << log;
-    EXPECT_LT(count(db, "status = 'done'"), 4);
+    EXPECT_LT(count(db, "status = 'done'"), 12);
     EXPECT_NE(log.find("checkpointed"), std::string::npos) << log;
     ASSERT_EQ(waitExit(spawnMpi(dir)), 0) << slurp(dir / "log.txt");
     const std::string rerun = slurp(dir / "log.txt").substr(log.size());
     EXPECT_NE(rerun.find("resumed from a checkpoint"), std::string::npos) << rerun;
-    test::expectBitwiseEqual(test::taskResults(db), ref, 4);
+    test::expectBitwiseEqual(test::taskResults(db), ref, 12);
 }
 
 // Several databases in one job: their tasks share the workers, and each outcome lands in its own
