@@ -29,13 +29,15 @@ std::vector<FlowCurveShape> shapes(const ModelTable& t, double lo, double hi,
                                    ValueError StatePoint::*field, WindowGaps& gaps) {
     std::vector<double> window;
     for (double g : t.gammas())
-        if (g >= lo * (1 - 1e-9) && g <= hi * (1 + 1e-9)) window.push_back(g);
+        if (g >= lo * (1 - kWindowTolerance) && g <= hi * (1 + kWindowTolerance))
+            window.push_back(g);
     std::vector<FlowCurveShape> out;
     for (double nu : t.nus()) {
         std::vector<double> x, y, sy, have;
         for (const StatePoint& p : t.atNu(nu)) {
             const ValueError v = p.*field;
-            if (p.gamma < lo * (1 - 1e-9) || p.gamma > hi * (1 + 1e-9)) continue;
+            if (p.gamma < lo * (1 - kWindowTolerance) || p.gamma > hi * (1 + kWindowTolerance))
+                continue;
             if (!(v.value > 0.0) || !(std::isfinite(v.error) && v.error > 0.0))
                 continue; // no log, or no usable error bar
             x.push_back(std::log(p.gamma));
@@ -220,7 +222,7 @@ CriticalPoint findCriticalPoint(const ModelTable& table, const CriticalPointOpti
     cp.gamma_lo = gammas.front();
     if (options.gamma_min) {
         const auto first = std::find_if(gammas.begin(), gammas.end(), [&](double g) {
-            return g >= *options.gamma_min * (1 - 1e-9);
+            return g >= *options.gamma_min * (1 - kWindowTolerance);
         });
         if (first == gammas.end()) {
             cp.problem = "the Gamma window is empty (no Gamma at or above gamma-min " +

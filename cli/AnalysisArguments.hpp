@@ -42,20 +42,23 @@ struct AnalysisArguments {
     }
 };
 
-enum class AnalysisFlags { SourcesOnly, Window, WindowAndPressures };
+// Which options a command takes besides its sources: the Gamma window of nu_c and the exponents
+// (fit, report), the inversion's pressures and I window (invert, report).
+enum class AnalysisFlags { SourcesOnly, Window, Pressures, WindowAndPressures };
 
 inline void addAnalysisArguments(CLI::App* cmd, AnalysisArguments& a, AnalysisFlags flags) {
     cmd->add_option("targets", a.targets,
                     "Campaign files (.toml) or databases; their results are combined");
     cmd->add_option("--db", a.dbs, "Results database (repeatable)");
     cmd->add_option("--campaign", a.options.campaign, "Only this campaign's results");
-    if (flags == AnalysisFlags::SourcesOnly) return;
-    cmd->add_option("--gamma-min", a.gamma_min,
-                    "Lower end of the low-Gamma window for nu_c and the exponents (default: the "
-                    "smallest Gamma)");
-    cmd->add_option("--gamma-max", a.gamma_max,
-                    "Upper end of the window (default: 100x its lower end)");
-    if (flags != AnalysisFlags::WindowAndPressures) return;
+    if (flags == AnalysisFlags::Window || flags == AnalysisFlags::WindowAndPressures) {
+        cmd->add_option("--gamma-min", a.gamma_min,
+                        "Lower end of the low-Gamma window for nu_c and the exponents (default: "
+                        "the smallest Gamma)");
+        cmd->add_option("--gamma-max", a.gamma_max,
+                        "Upper end of the window (default: 100x its lower end)");
+    }
+    if (flags != AnalysisFlags::Pressures && flags != AnalysisFlags::WindowAndPressures) return;
     cmd->add_option("--pi", a.options.pressures,
                     "Target pressure Pi* of the inversion (repeatable; default: the paper's "
                     "values for the law)");

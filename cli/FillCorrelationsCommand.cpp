@@ -12,6 +12,7 @@
 
 #include "analysis/NumberText.hpp"
 #include "cli/DatabaseArgument.hpp"
+#include "cli/NumberValidators.hpp"
 #include "cli/StopSignal.hpp"
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
@@ -287,16 +288,16 @@ void addFillCorrelationsCommand(CLI::App& app, int& exit_code) {
            "--max-particle-steps", rerun->selection.max_cost,
            "With --rerun: at most this many particle-steps of reruns, cheapest first, over all the "
            "databases given (their reruns share one pool of workers)")
-        ->check(CLI::PositiveNumber)
+        ->check(positiveNumber())
         ->needs(rerun_flag);
     cmd->add_option("--threads", rerun->threads,
                     "With --rerun: reruns at a time (default: all cores; beside a running "
                     "campaign, fewer)")
-        ->check(CLI::PositiveNumber)
+        ->check(positiveInteger())
         ->needs(rerun_flag);
     cmd->add_option("--checkpoint-interval", rerun->checkpoint_interval_s,
                     "With --rerun: seconds between a rerun's checkpoints (default 120)")
-        ->check(CLI::PositiveNumber)
+        ->check(positiveNumber())
         ->needs(rerun_flag);
     cmd->add_flag("--dry-run", rerun->dry_run,
                   "With --rerun: list the reruns and their cost, and run or fill nothing")

@@ -41,31 +41,44 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                         a.table.direct.size());
             continue;
         }
-        std::printf("%s (campaigns: %s); window %g <= Gamma <= %g\n",
-                    analysis::describe(a.table.model).c_str(), campaigns.c_str(), c.gamma_lo,
-                    c.gamma_hi);
-        if (!c.found) {
-            std::printf("  nu_c   not found: %s\n\n", c.problem.c_str());
-            continue;
-        }
+        // An empty window (a gamma-min above every Gamma) has no ends to print; the problem
+        // below says why.
+        if (c.gamma_hi > c.gamma_lo)
+            std::printf("%s (campaigns: %s); window %g <= Gamma <= %g\n",
+                        analysis::describe(a.table.model).c_str(), campaigns.c_str(), c.gamma_lo,
+                        c.gamma_hi);
+        else
+            std::printf("%s (campaigns: %s)\n", analysis::describe(a.table.model).c_str(),
+                        campaigns.c_str());
         auto one = [](const analysis::Crossing& x) {
             return x.found ? pm(x.nu, x.nu_err) : std::string("none");
         };
-        std::printf("  nu_c   %-20s (from Sigma %s, from Pi %s)\n", pm(c.nu_c, c.nu_c_err).c_str(),
-                    one(c.from_sigma).c_str(), one(c.from_pi).c_str());
-        std::printf("  alpha  %-20s %s\n", pm(c.alpha.value, c.alpha.error).c_str(),
-                    versus(c.alpha.value, c.alpha.error, a.paper.alpha, "5/7 = 0.7143").c_str());
-        std::printf("  beta   %-20s %s\n", pm(c.beta.value, c.beta.error).c_str(),
-                    versus(c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.5714").c_str());
-        std::printf("  phi    %-20s %s   [2(alpha - beta)/(2 - beta)]\n",
-                    pm(c.phi, c.phi_err).c_str(),
-                    versus(c.phi, c.phi_err, a.paper.phi_relation, "1/5 = 0.2000").c_str());
-        if (a.energy.found)
+        if (!c.found) {
+            std::printf("  nu_c   not found: %s\n", c.problem.c_str());
+        } else {
+            std::printf("  nu_c   %-20s (from Sigma %s, from Pi %s)\n",
+                        pm(c.nu_c, c.nu_c_err).c_str(), one(c.from_sigma).c_str(),
+                        one(c.from_pi).c_str());
             std::printf(
-                "  energy balance exponent %s %s\n",
-                pm(a.energy.exponent, a.energy.exponent_err).c_str(),
-                versus(a.energy.exponent, a.energy.exponent_err, a.paper.energy_exponent, "~0.9")
-                    .c_str());
+                "  alpha  %-20s %s\n", pm(c.alpha.value, c.alpha.error).c_str(),
+                versus(c.alpha.value, c.alpha.error, a.paper.alpha, "5/7 = 0.7143").c_str());
+            std::printf("  beta   %-20s %s\n", pm(c.beta.value, c.beta.error).c_str(),
+                        versus(c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.5714").c_str());
+            std::printf("  phi    %-20s %s   [2(alpha - beta)/(2 - beta)]\n",
+                        pm(c.phi, c.phi_err).c_str(),
+                        versus(c.phi, c.phi_err, a.paper.phi_relation, "1/5 = 0.2000").c_str());
+        }
+        // The paper's ~0.9 is for the two volume fractions nearest nu_c; fitted on every nu (no
+        // nu_c) the exponent is printed, not compared.
+        if (a.energy.found)
+            std::printf("  energy balance exponent %s %s\n",
+                        pm(a.energy.exponent, a.energy.exponent_err).c_str(),
+                        a.energy.near_nu_c ? versus(a.energy.exponent, a.energy.exponent_err,
+                                                    a.paper.energy_exponent, "~0.9")
+                                                 .c_str()
+                                           : "(over every nu, no nu_c: not the paper's quantity)");
+        else
+            std::printf("  energy balance exponent not fitted: %s\n", a.energy.problem.c_str());
         const auto bad = a.imprecise();
         std::printf("  %zu of %zu state points above 3%% relative error in Sigma or Pi\n\n",
                     bad.size(), a.table.points.size());
@@ -89,7 +102,10 @@ void printJson(const std::vector<ModelAnalysis>& all) {
         j.addInteger("n", a.table.model.n)
             .add("eta", a.table.model.eta)
             .add("dt", a.table.model.dt);
-        j.add("gamma_min", c.gamma_lo).add("gamma_max", c.gamma_hi);
+        if (c.gamma_hi > c.gamma_lo)
+            j.add("gamma_min", c.gamma_lo).add("gamma_max", c.gamma_hi);
+        else // an empty window, or no constant-volume results: the problem says which
+            j.addNull("gamma_min").addNull("gamma_max");
         const char* keys[] = {"nu_c", "nu_c_err", "alpha", "alpha_err",
                               "beta", "beta_err", "phi",   "phi_err"};
         const double values[] = {c.nu_c,       c.nu_c_err,   c.alpha.value, c.alpha.error,
@@ -99,19 +115,19 @@ void printJson(const std::vector<ModelAnalysis>& all) {
         if (!c.found) j.add("problem", c.problem);
         j.addJson("nu_c_from_sigma", crossingJson(c.from_sigma));
         j.addJson("nu_c_from_pi", crossingJson(c.from_pi));
-        if (a.energy.found) {
-            // near_nu_c: on the two volume fractions nearest nu_c, as the paper's ~0.9; false:
-            // on every one (no nu_c), not the paper's quantity.
-            std::string nus;
-            for (double nu : a.energy.fit_nus)
-                nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%.17g");
+        // near_nu_c: on the two volume fractions nearest nu_c, as the paper's ~0.9; false: on
+        // every one (no nu_c), not the paper's quantity.
+        std::string nus;
+        for (double nu : a.energy.fit_nus)
+            nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%.17g");
+        if (a.energy.found)
             j.add("energy_exponent", a.energy.exponent)
-                .add("energy_exponent_err", a.energy.exponent_err)
-                .add("energy_near_nu_c", a.energy.near_nu_c)
-                .addJson("energy_fit_nus", "[" + nus + "]");
-        } else {
-            j.addNull("energy_exponent").addNull("energy_exponent_err");
-        }
+                .add("energy_exponent_err", a.energy.exponent_err);
+        else
+            j.addNull("energy_exponent")
+                .addNull("energy_exponent_err")
+                .add("energy_problem", a.energy.problem);
+        j.add("energy_near_nu_c", a.energy.near_nu_c).addJson("energy_fit_nus", "[" + nus + "]");
         j.addInteger("points", static_cast<std::int64_t>(a.table.points.size()));
         j.addInteger("points_above_3_percent", static_cast<std::int64_t>(a.imprecise().size()));
         JsonObject paper;

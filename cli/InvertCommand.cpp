@@ -180,7 +180,7 @@ void addInvertCommand(CLI::App& app) {
     auto format = std::make_shared<std::string>("table");
     CLI::App* cmd = app.add_subcommand(
         "invert", "nu(Gamma, Pi*) and sigma/p against I at constant Pi* (read-only)");
-    addAnalysisArguments(cmd, *args, AnalysisFlags::WindowAndPressures);
+    addAnalysisArguments(cmd, *args, AnalysisFlags::Pressures);
     cmd->add_option("--format", *format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}))
         ->capture_default_str();

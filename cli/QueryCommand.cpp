@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/CriticalPoint.hpp"
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
+#include "engine/ContactLaw.hpp"
 #include "store/ResultStore.hpp"
 
 namespace jamsweep::cli {
@@ -137,34 +139,75 @@ void addQueryCommand(CLI::App& app) {
     cmd->add_option("--gamma-max", opt->gamma_max, "Largest Gamma");
     cmd->add_option("--sql", opt->sql, "A read-only SQL statement instead of the filters");
     cmd->callback([opt, cmd]() {
+        std::string campaign = opt->campaign;
+        if (!opt->target.empty() && !opt->db.empty()) {
+            if (!isCampaignFile(opt->target))
+                throwInvalid("db: give the database as the target or with --db, not both (" +
+                             opt->target + " and " + opt->db + ")");
+            // A campaign file with --db: that campaign's results in that database.
+            const std::string name = loadCampaign(opt->target).name;
+            if (!campaign.empty() && campaign != name)
+                throwInvalid("campaign: " + campaign + " is not the campaign of " + opt->target +
+                             " (" + name + ")");
+            if (cmd->count("--sql") == 0) campaign = name;
+        }
+        if (cmd->count("--sql") > 0) {
+            for (const char* filter :
+                 {"--campaign", "--law", "--nu-min", "--nu-max", "--gamma-min", "--gamma-max"})
+                if (cmd->count(filter) > 0)
+                    throwInvalid(std::string("sql: the statement replaces the filters; put ") +
+                                 filter + " into it as a WHERE clause instead");
+        }
+        if (!opt->law.empty()) parseLaw(opt->law); // names the laws there are
         ResultStore store = ResultStore::openForReading(resolveDatabase(opt->target, opt->db));
         if (cmd->count("--sql") > 0) {
             auto st = store.database().prepare(opt->sql);
+            // Refused before it runs: query_only stops writes to this database, but not
+            // VACUUM INTO's new file, which SQLite creates before it fails.
+            if (!st.readOnly())
+                throwInvalid("sql: not a read-only statement; query only reads the database");
             print(st, opt->format);
             return;
+        }
+        if (!campaign.empty()) {
+            std::string names;
+            bool known = false;
+            for (const StoredCampaign& c : store.campaigns()) {
+                known = known || c.name == campaign;
+                names += (names.empty() ? "" : ", ") + c.name;
+            }
+            if (!known)
+                throwInvalid("campaign: no campaign " + campaign + " in " + store.path().string() +
+                             (names.empty() ? " (it holds none)" : " (it holds " + names + ")"));
         }
         std::string where;
         auto add = [&](const std::string& clause) {
             where += (where.empty() ? " WHERE " : " AND ") + clause;
         };
-        if (!opt->campaign.empty()) add("campaign = ?1");
+        if (!campaign.empty()) add("campaign = ?1");
         if (!opt->law.empty()) add("law = ?2");
         if (opt->nu_min) add("nu >= ?3");
         if (opt->nu_max) add("nu <= ?4");
         if (opt->gamma_min) add("gamma >= ?5");
         if (opt->gamma_max) add("gamma <= ?6");
-        auto st = store.database().prepare("SELECT campaign, law, n, eta, dt, nu, gamma, seed, "
-                                           "sigma, sigma_err, pi, pi_err, temperature, "
-                                           "temperature_err, coordination, coordination_err, "
-                                           "strain, inertial_number, friction, ensemble, "
-                                           "pi_target, nu_err FROM results" +
-                                           where + " ORDER BY campaign, law, nu, gamma, seed");
-        if (!opt->campaign.empty()) st.bind(1, opt->campaign);
+        auto st = store.database().prepare(
+            "SELECT campaign, law, n, eta, dt, nu, gamma, seed, "
+            "sigma, sigma_err, pi, pi_err, temperature, "
+            "temperature_err, coordination, coordination_err, "
+            "strain, inertial_number, friction, ensemble, "
+            "pi_target, nu_err, inertial_number_err, "
+            "friction_err, " +
+            std::string(store.schemaVersion() >= 6 ? "sigma_pi_corr" : "NULL AS sigma_pi_corr") +
+            " FROM results" + where + " ORDER BY campaign, law, nu, gamma, seed");
+        if (!campaign.empty()) st.bind(1, campaign);
         if (!opt->law.empty()) st.bind(2, opt->law);
-        if (opt->nu_min) st.bind(3, *opt->nu_min);
-        if (opt->nu_max) st.bind(4, *opt->nu_max);
-        if (opt->gamma_min) st.bind(5, *opt->gamma_min);
-        if (opt->gamma_max) st.bind(6, *opt->gamma_max);
+        // The bounds hold within fit's window tolerance: a value printed to 6 digits (10^-4.5 is
+        // 3.16228e-05) selects the grid value it stands for.
+        const double lo = 1.0 - analysis::kWindowTolerance, hi = 1.0 + analysis::kWindowTolerance;
+        if (opt->nu_min) st.bind(3, *opt->nu_min * lo);
+        if (opt->nu_max) st.bind(4, *opt->nu_max * hi);
+        if (opt->gamma_min) st.bind(5, *opt->gamma_min * lo);
+        if (opt->gamma_max) st.bind(6, *opt->gamma_max * hi);
         print(st, opt->format);
     });
 }

@@ -15,6 +15,7 @@
 
 #include "cli/DatabaseArgument.hpp"
 #include "cli/MachineDescription.hpp"
+#include "cli/NumberValidators.hpp"
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ProcessRecord.hpp"
@@ -388,7 +389,7 @@ void addRunCommands(CLI::App& app, int& exit_code) {
         cmd->add_option("--db", opt->db,
                         "Results database (default: <campaign name>.sqlite beside the file)");
         cmd->add_option("--threads", opt->threads, "Worker threads (default: all cores)")
-            ->check(CLI::PositiveNumber);
+            ->check(positiveInteger());
         cmd->add_option("--order", opt->order,
                         "Which open tasks start first: longest-first (the sweep ends soonest) or "
                         "shortest-first (every cheap state point done early, for campaigns that "
@@ -397,13 +398,13 @@ void addRunCommands(CLI::App& app, int& exit_code) {
             ->capture_default_str();
         cmd->add_option("--max-attempts", opt->max_attempts,
                         "Attempts per task (overrides run.max_attempts)")
-            ->check(CLI::PositiveNumber);
+            ->check(positiveInteger());
         cmd->add_option("--checkpoint-interval", opt->checkpoint_interval_s,
                         "Seconds between checkpoints (overrides run.checkpoint_interval_s)")
-            ->check(CLI::PositiveNumber);
+            ->check(positiveNumber());
         cmd->add_option("--log-interval", opt->log_interval_s,
                         "Seconds between progress lines when the output is not a terminal")
-            ->check(CLI::PositiveNumber)
+            ->check(positiveNumber())
             ->capture_default_str();
         cmd->add_flag("--mpi", opt->mpi,
                       "Run across the ranks of mpirun/srun: rank 0 keeps the database, the others "
@@ -411,7 +412,7 @@ void addRunCommands(CLI::App& app, int& exit_code) {
         cmd->add_option("--heartbeat-timeout", opt->heartbeat_timeout_s,
                         "With --mpi: seconds of silence after which a worker's tasks go back to "
                         "pending (default 120)")
-            ->check(CLI::PositiveNumber);
+            ->check(positiveNumber());
         cmd->callback([opt, &exit_code, resume, name]() {
             opt->command = commandLine();
             if (opt->command.empty()) // no /proc: the options that decide what runs

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/JsonObject.hpp"
+#include "cli/NumberValidators.hpp"
 #include "engine/Simulation.hpp"
 
 namespace jamsweep::cli {
@@ -133,7 +134,9 @@ void addSimulateCommand(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--dt", opt->dt,
                     "Time step in sqrt(m/k) (default: the law's, see docs/timestep.md)");
-    cmd->add_option("--seed", c.seed, "Seed of the random packing")->capture_default_str();
+    cmd->add_option("--seed", c.seed, "Seed of the random packing (>= 1, as in campaign files)")
+        ->check(positiveInteger())
+        ->capture_default_str();
     cmd->add_option("--equil-strain", c.equilibrate_strain, "Strain discarded before averaging")
         ->capture_default_str();
     cmd->add_option("--prod-strain", c.production_strain, "Strain averaged over")

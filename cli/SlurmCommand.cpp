@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/NumberValidators.hpp"
 #include "engine/Error.hpp"
 #include "sweep/Campaign.hpp"
 
@@ -146,12 +147,12 @@ void addSlurmCommand(CLI::App& app) {
                     "Campaign files (.toml): one job runs them all, each with its own database")
         ->required();
     cmd->add_option("--nodes", o->nodes, "Nodes (default 1): one worker each")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveInteger());
     cmd->add_option("--time", o->time, "Time limit, [D-]HH:MM:SS (default 24:00:00)");
     cmd->add_option("--partition", o->partition, "Slurm partition");
     cmd->add_option("--account", o->account, "Slurm account");
     cmd->add_option("--threads", o->threads, "Task slots per worker (default: its node's CPUs)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveInteger());
     cmd->add_option("--order", o->order,
                     "Passed to run: longest-first (its default) or shortest-first")
         ->check(CLI::IsMember({"longest-first", "shortest-first"}));

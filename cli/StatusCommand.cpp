@@ -13,6 +13,7 @@
 
 #include "cli/DatabaseArgument.hpp"
 #include "cli/MachineDescription.hpp"
+#include "cli/NumberValidators.hpp"
 #include "store/ProcessLock.hpp"
 #include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
@@ -319,7 +320,7 @@ void addStatusCommand(CLI::App& app) {
                     "Campaign files (.toml) or databases; more than one campaign gets a total row");
     cmd->add_option("--db", *db, "Results database of the campaign files given");
     cmd->add_option("--threads", *threads, "Cores the ETA assumes (default: all of this machine)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveInteger());
     cmd->callback([targets, db, threads]() {
         // --db is the database of the campaign files given (as for query); databases named
         // directly are read as well.

@@ -15,6 +15,7 @@
 
 #include "analysis/TopUpPlan.hpp"
 #include "cli/AnalysisArguments.hpp"
+#include "cli/NumberValidators.hpp"
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ResultReader.hpp"
@@ -203,7 +204,7 @@ void addTopUpCommand(CLI::App& app) {
     cmd->add_option("--name", a->name, "Campaign name (default: the file's stem)");
     cmd->add_option("--checkpoint-interval", a->checkpoint_interval_s,
                     "run.checkpoint_interval_s of the new campaign (default: the campaign default)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveNumber());
     cmd->callback([a]() { run(*a); });
 }
 

@@ -308,8 +308,12 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
                 const double jx = vx[i] * dt - shear * (z[i] - 0.5 * jz - half_lz) * dt;
                 max_jump2 = std::max(max_jump2, jx * jx + jy * jy + jz * jz);
             }
+            // The list is rebuilt before a pair can close by the skin, which fails when one step
+            // alone moves a particle half of it: the skin is too small for this rate, or dt
+            // too large.
             blewUp("a particle moved " + std::to_string(std::sqrt(max_jump2)) +
-                       " a in one step, more than half the skin (dt too large?)",
+                       " a in one step, more than half the skin (" + std::to_string(m_list.skin()) +
+                       " a): give a larger skin, or a smaller dt",
                    m_step + 1);
         }
         if (over > 0) {

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <cctype>
 #include <utility>
 
 #include "engine/Error.hpp"
@@ -17,6 +18,22 @@ namespace {
                 context + ": " + message + " (SQLite code " + std::to_string(code) + ")", code);
 }
 
+// A file: URI of the path, with every byte but the unreserved ones and '/' percent-encoded.
+std::string fileUri(const std::filesystem::path& path) {
+    static const char* hex = "0123456789ABCDEF";
+    std::string uri = "file:";
+    for (unsigned char c : std::filesystem::absolute(path).string()) {
+        if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+            uri += static_cast<char>(c);
+        } else {
+            uri += '%';
+            uri += hex[c >> 4];
+            uri += hex[c & 15];
+        }
+    }
+    return uri;
+}
+
 } // namespace
 
 Database::Database(const std::filesystem::path& path, Mode mode) : m_path(path) {
@@ -25,6 +42,9 @@ Database::Database(const std::filesystem::path& path, Mode mode) : m_path(path) 
     case Mode::ReadOnly:
         flags |= SQLITE_OPEN_READONLY;
         break;
+    case Mode::Immutable:
+        flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+        break;
     case Mode::ReadWrite:
         flags |= SQLITE_OPEN_READWRITE;
         break;
@@ -32,7 +52,9 @@ Database::Database(const std::filesystem::path& path, Mode mode) : m_path(path) 
         flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
         break;
     }
-    const int rc = sqlite3_open_v2(path.c_str(), &m_db, flags, nullptr);
+    const std::string name =
+        mode == Mode::Immutable ? fileUri(path) + "?immutable=1" : path.string();
+    const int rc = sqlite3_open_v2(name.c_str(), &m_db, flags, nullptr);
     if (rc != SQLITE_OK) {
         const std::string msg = m_db ? sqlite3_errmsg(m_db) : sqlite3_errstr(rc);
         sqlite3_close(m_db);
@@ -152,6 +174,9 @@ void Statement::reset() {
     sqlite3_clear_bindings(m_stmt);
 }
 
+bool Statement::readOnly() const {
+    return sqlite3_stmt_readonly(m_stmt) != 0;
+}
 int Statement::columnCount() const {
     return sqlite3_column_count(m_stmt);
 }

@@ -16,7 +16,10 @@ class Statement;
 
 class Database {
 public:
-    enum class Mode { ReadOnly, ReadWrite, ReadWriteCreate };
+    // Immutable: read-only, and SQLite told that the file cannot change (the URI parameter
+    // immutable=1), so it takes no locks and needs no -shm file beside it. Only for a file in a
+    // directory this process cannot write, where no WAL file can be made either.
+    enum class Mode { ReadOnly, Immutable, ReadWrite, ReadWriteCreate };
 
     Database(const std::filesystem::path& path, Mode mode);
     ~Database();
@@ -62,6 +65,9 @@ public:
     void run();
     void reset();
 
+    // True when the statement cannot change the database (sqlite3_stmt_readonly); VACUUM INTO,
+    // which writes another file, is not.
+    bool readOnly() const;
     int columnCount() const;
     std::string columnName(int i) const;
     bool isNull(int i) const;

@@ -2,6 +2,9 @@
 #include "store/RunsDirectory.hpp"
 #include "store/UtcTime.hpp"
 
+#include <sqlite3.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -273,9 +276,34 @@ ResultStore ResultStore::openForReading(const std::filesystem::path& path) {
     store.m_path = path;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
-        throw Error(ErrorCode::Storage, path.string() + ": no such database");
+        throw Error(ErrorCode::Storage, path.string() + (std::filesystem::is_directory(path, ec)
+                                                             ? ": a directory, not a database"
+                                                             : ": no such database"));
     store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
-    store.checkSchema(false);
+    try {
+        store.checkSchema(false);
+    } catch (const Error& e) {
+        // A WAL database needs a -shm file beside it even to be read; in a directory this
+        // process cannot write (a shared read-only results directory), SQLite cannot make one.
+        // Nothing can write a WAL there either, so the file alone is the whole database, and
+        // it is read as immutable, unless a -wal file left beside it may hold results the file
+        // lacks.
+        const int primary = e.detail() & 0xff;
+        const std::filesystem::path dir =
+            path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+        if ((primary != SQLITE_READONLY && primary != SQLITE_CANTOPEN) ||
+            access(dir.c_str(), W_OK) == 0)
+            throw;
+        const std::filesystem::path wal = path.string() + "-wal";
+        if (std::filesystem::exists(wal, ec) && std::filesystem::file_size(wal, ec) > 0)
+            throw Error(ErrorCode::Storage,
+                        path.string() + ": cannot be read in a directory this process cannot " +
+                            "write while " + wal.filename().string() +
+                            " beside it may hold results not yet in the file; copy both to a " +
+                            "writable directory");
+        store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::Immutable);
+        store.checkSchema(false);
+    }
     if (store.m_schema_version == 1) store.m_db->exec(kReadV1Sql);
     store.m_db->exec("PRAGMA query_only = ON;");
     return store;
@@ -289,8 +317,15 @@ void ResultStore::checkSchema(bool may_create) {
         version = m_db->queryInt("PRAGMA user_version");
         objects = m_db->queryInt("SELECT count(*) FROM sqlite_master");
     } catch (const Error& e) {
+        // Only a file SQLite cannot parse is "not a database"; a lock, a permission or a
+        // read-only directory is trouble reading one.
+        const int primary = e.detail() & 0xff;
+        const bool foreign = primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT;
         throw Error(ErrorCode::Storage,
-                    m_path.string() + ": not a jamsweep database (" + e.what() + ")", e.detail());
+                    m_path.string() +
+                        (foreign ? ": not a jamsweep database (" : ": cannot read the database (") +
+                        e.what() + ")",
+                    e.detail());
     }
     if (app == 0 && version == 0 && objects == 0) {
         if (!may_create)

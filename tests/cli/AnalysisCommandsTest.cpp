@@ -155,6 +155,47 @@ TEST(FitCommand, RecoversTheSyntheticModelFromADatabase) {
     EXPECT_NE(table.out.find("paper 5/7"), std::string::npos) << table.out;
 }
 
+TEST(FitCommand, AWindowPastedBackFromItsSixDigitsIsTheSameWindow) {
+    // fit prints 10^-4.5 as 3.16228e-05 and 10^-2.5 as 0.00316228; given back as bounds they
+    // must select the same five Gamma as the exact values, not drop the ends.
+    const std::string db = syntheticDatabase().string();
+    const Outcome exact = runJamsweep("fit --json " + db +
+                                      " --gamma-min 3.1622776601683795e-05 --gamma-max "
+                                      "0.0031622776601683794");
+    const Outcome printed =
+        runJamsweep("fit --json " + db + " --gamma-min 3.16228e-05 --gamma-max 0.00316228");
+    ASSERT_EQ(exact.exit_code, 0) << exact.out;
+    ASSERT_EQ(printed.exit_code, 0) << printed.out;
+    EXPECT_NEAR(jsonNumber(printed.out, "gamma_min"), std::pow(10.0, -4.5), 1e-15) << printed.out;
+    for (const char* key : {"nu_c_err", "alpha_err", "beta_err", "phi_err"})
+        EXPECT_EQ(jsonNumber(printed.out, key), jsonNumber(exact.out, key)) << key;
+    // The four-Gamma window that dropping 10^-2.5 would give has other errors.
+    const Outcome four =
+        runJamsweep("fit --json " + db + " --gamma-min 3.16228e-05 --gamma-max 0.002");
+    EXPECT_NE(jsonNumber(four.out, "alpha_err"), jsonNumber(exact.out, "alpha_err")) << four.out;
+}
+
+TEST(FitCommand, WithoutNuCTheTextStillGivesTheEnergyExponentAndThePrecision) {
+    // An empty window: no nu_c, no window ends to print, yet the energy balance (over every nu,
+    // not compared with the paper) and the 3% count are there, as in --json.
+    const std::string db = syntheticDatabase().string();
+    const Outcome o = runJamsweep("fit " + db + " --gamma-min 10");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_EQ(o.out.find("<= Gamma <="), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("nu_c   not found: the Gamma window is empty"), std::string::npos)
+        << o.out;
+    EXPECT_NE(o.out.find("energy balance exponent"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("not the paper's quantity"), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find("paper ~0.9"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("0 of 99 state points above 3%"), std::string::npos) << o.out;
+    const Outcome j = runJamsweep("fit --json " + db + " --gamma-min 10");
+    ASSERT_EQ(j.exit_code, 0) << j.out;
+    EXPECT_NE(j.out.find("\"gamma_min\": null, \"gamma_max\": null"), std::string::npos) << j.out;
+    EXPECT_NE(j.out.find("\"energy_near_nu_c\": false, \"energy_fit_nus\": [0.62"),
+              std::string::npos)
+        << j.out;
+}
+
 TEST(InvertCommand, ReportsOutOfRangePointsAndFitsPhi) {
     const Outcome o = runJamsweep("invert --db " + syntheticDatabase().string() +
                                   " --pi 1e-3 --pi 50 --format csv");
@@ -173,6 +214,7 @@ TEST(AnalysisCommands, BadInputGetsOneLineAndExitCode2) {
     const std::pair<std::string, std::string> cases[] = {
         {"invert --db " + db + " --pi -1", "pi"},
         {"invert --db " + db + " --pi 1e-3 --i-min 0.5 --i-max 0.1", "i-max"},
+        {"invert --db " + db + " --pi 1e-3 --gamma-min 1e-2", "--gamma-min"}, // no window there
         {"fit --db " + db + " --campaign nosuch", "campaign"},
         {"fit --db " + db + " --gamma-max -3", "gamma-max"},
         {"fit --db " + db + " --gamma-min 0", "gamma-min"},

@@ -159,6 +159,32 @@ TEST(RunCommand, MpiWithoutWorkersOrWithoutMpiIsRefused) {
     EXPECT_FALSE(fs::exists(d / "small.sqlite"));
 }
 
+TEST(RunCommand, NumericOptionsOutOfRangeSayWhatTheyWant) {
+    // One short line naming the option and the value; CLI11's own check printed the largest
+    // double in full (300 digits), and an unsigned seed took -1 as 2^64 - 1.
+    const fs::path d = freshDir("numeric");
+    std::ofstream(d / "small.toml") << kSmall;
+    const std::string file = (d / "small.toml").string();
+    const std::pair<std::string, std::string> cases[] = {
+        {"run " + file + " --threads 0", "--threads: must be a whole number >= 1, got 0"},
+        {"run " + file + " --threads 2.5", "--threads: must be a whole number >= 1, got 2.5"},
+        {"run " + file + " --checkpoint-interval -1",
+         "--checkpoint-interval: must be a positive number, got -1"},
+        {"status " + file + " --threads abc", "--threads: must be a whole number >= 1, got abc"},
+        {"slurm " + file + " --nodes 0", "--nodes: must be a whole number >= 1, got 0"},
+        {"simulate --nu 0.6 --gamma 0.1 --seed -1", "--seed: must be a whole number >= 1, got -1"},
+        {"simulate --nu 0.6 --gamma 0.1 --seed 0", "--seed: must be a whole number >= 1, got 0"},
+    };
+    for (const auto& [args, message] : cases) {
+        const Outcome o = sh(args);
+        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
+        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
+        EXPECT_NE(o.out.find(message), std::string::npos) << args << "\n" << o.out;
+        EXPECT_LT(o.out.size(), 200u) << args << "\n" << o.out;
+    }
+    EXPECT_FALSE(fs::exists(d / "small.sqlite"));
+}
+
 TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
     const fs::path d = freshDir("notdb");
     std::ofstream(d / "c.toml") << kSmall;
@@ -264,9 +290,15 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
         sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"");
     EXPECT_EQ(sel.out, "n\n4\n");
     const Outcome del = sh("query " + db.string() + " --sql \"DELETE FROM task_results\"");
-    EXPECT_NE(del.exit_code, 0);
+    EXPECT_EQ(del.exit_code, 2) << del.out;
     EXPECT_EQ(lines(del.out), 1) << del.out;
-    EXPECT_NE(del.out.find("readonly"), std::string::npos) << del.out;
+    EXPECT_NE(del.out.find("not a read-only statement"), std::string::npos) << del.out;
+    // VACUUM INTO writes another file, which SQLite would create before query_only stops it.
+    const fs::path copy = db.parent_path() / "vacuumed.sqlite";
+    const Outcome vacuum =
+        sh("query " + db.string() + " --sql \"VACUUM INTO '" + copy.string() + "'\"");
+    EXPECT_EQ(vacuum.exit_code, 2) << vacuum.out;
+    EXPECT_FALSE(fs::exists(copy));
     EXPECT_EQ(
         sh("query " + db.string() + " --format csv --sql \"SELECT count(*) AS n FROM results\"")
             .out,
@@ -281,6 +313,58 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
         sh("query " + db.string() + " --format json --sql \"SELECT 9223372036854775807 AS big\"")
             .out,
         "[\n{\"big\": 9223372036854775807}\n]\n");
+}
+
+TEST(QueryCommand, BoundsPrintedToSixDigitsSelectTheirGridValue) {
+    // 10^-1.5 stored in full, asked for as the 6 digits fit and status print it.
+    const fs::path d = freshDir("bounds");
+    std::string text = kSmall;
+    text.replace(text.find("gamma = [5e-2, 2e-2]"), 20, "gamma = [3.1622776601683794e-2]");
+    std::ofstream(d / "small.toml") << text;
+    ASSERT_EQ(sh("run " + (d / "small.toml").string() + " --threads 2").exit_code, 0);
+    const Outcome o = sh("query " + (d / "small.sqlite").string() +
+                         " --format csv --gamma-min 0.0316228 --gamma-max 0.0316228 --nu-min "
+                         "0.64 --nu-max 0.64");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    EXPECT_EQ(lines(o.out), 2) << o.out; // the header and the one task at nu 0.64
+    EXPECT_NE(o.out.find(",0.0316227766"), std::string::npos) << o.out;
+}
+
+TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
+    const fs::path dir = smallCampaign();
+    const std::string db = (dir / "small.sqlite").string();
+    const std::pair<std::string, std::string> cases[] = {
+        {"query " + db + " --db " + db, "not both"},
+        {"query " + db + " --campaign nosuch", "no campaign nosuch in " + db + " (it holds small)"},
+        {"query " + db + " --law hooke", "unknown contact law 'hooke'"},
+        {"query " + db + " --law linear --sql \"SELECT 1\"", "--law into it"},
+        {"query " + (dir / "small.toml").string() + " --db " + db + " --campaign other",
+         "other is not the campaign of"},
+    };
+    for (const auto& [args, word] : cases) {
+        const Outcome o = sh(args);
+        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
+        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
+        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
+    }
+    // A campaign file with --db: that campaign's rows of that database, not every campaign's.
+    const fs::path shared = freshDir("shared-query") / "shared.sqlite";
+    fs::copy_file(dir / "small.sqlite", shared);
+    std::string other = kSmall;
+    other.replace(other.find("name = \"small\""), 14, "name = \"other\"");
+    other.replace(other.find("nu = [0.60, 0.64]"), 17, "nu = [0.62]");
+    std::ofstream(shared.parent_path() / "other.toml") << other;
+    ASSERT_EQ(sh("run " + (shared.parent_path() / "other.toml").string() + " --db " +
+                 shared.string() + " --threads 2")
+                  .exit_code,
+              0);
+    const Outcome all = sh("query " + shared.string() + " --format csv");
+    EXPECT_EQ(lines(all.out), 7) << all.out; // header, small's 4 and other's 2
+    const Outcome one = sh("query " + (shared.parent_path() / "other.toml").string() + " --db " +
+                           shared.string() + " --format csv");
+    ASSERT_EQ(one.exit_code, 0) << one.out;
+    EXPECT_EQ(lines(one.out), 3) << one.out;
+    EXPECT_EQ(one.out.find("\nsmall,"), std::string::npos) << one.out;
 }
 
 TEST(StatusCommand, CountsByStatus) {
@@ -708,6 +792,10 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
     EXPECT_EQ(missing.exit_code, 4) << missing.out;
     EXPECT_NE(missing.out.find("none.sqlite: no such database"), std::string::npos) << missing.out;
     EXPECT_FALSE(fs::exists(d / "none.sqlite"));
+    const Outcome directory = sh("query " + d.string());
+    EXPECT_EQ(directory.exit_code, 4) << directory.out;
+    EXPECT_NE(directory.out.find(": a directory, not a database"), std::string::npos)
+        << directory.out;
     std::ofstream(d / "empty.sqlite").close();
     const Outcome empty = sh("fill-correlations " + (d / "empty.sqlite").string());
     EXPECT_EQ(empty.exit_code, 4) << empty.out;

@@ -122,3 +122,26 @@ TEST(Simulation, BlowUpIsReportedNotAveraged) {
         EXPECT_NE(std::string(e.what()).find("blew up"), std::string::npos);
     }
 }
+
+// A skin too small for the rate: one step moves a particle more than half of it, so the list
+// cannot be kept complete. The run fails, and the message names the skin, not only dt.
+TEST(Simulation, ASkinTooSmallForTheRateFailsNamingTheSkin) {
+    SimulationConfig c;
+    c.n = 64;
+    c.nu = 0.64;
+    c.shear_rate = 0.1;
+    c.skin = 0.01;
+    c.equilibrate_strain = 1.0;
+    c.production_strain = 2.0;
+    try {
+        Simulation(c).run();
+        FAIL() << "expected the run to fail";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::RunFailed);
+        const std::string what = e.what();
+        EXPECT_NE(what.find("more than half the skin (0.010000 a)"), std::string::npos) << what;
+        EXPECT_NE(what.find("larger skin"), std::string::npos) << what;
+    }
+    c.skin = 0.2; // the same run with the default skin finishes
+    EXPECT_NO_THROW(Simulation(c).run());
+}

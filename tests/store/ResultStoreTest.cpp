@@ -3,8 +3,12 @@
 
 #include <sqlite3.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <vector>
 
@@ -569,4 +573,105 @@ TEST(TaskListing, ReadsAVersion1DatabaseAndCountsATaskInTwoDatabasesOnce) {
     EXPECT_EQ(both[1].status, TaskStatus::Pending);
     EXPECT_EQ(listTasks({dir / "a.sqlite", dir / "a.sqlite"}).size(), 2u);
     EXPECT_EQ(listTasks({dir / "a.sqlite"})[0].status, TaskStatus::Pending);
+}
+
+namespace {
+
+// Runs `body` in a child process that cannot write `dir` (as nobody when this runs as root, whom
+// chmod does not stop) and returns its exit code; what it writes to `message` comes back.
+int inChildThatCannotWrite(const fs::path& dir, const std::function<int(std::string&)>& body,
+                           std::string& message) {
+    fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                             fs::perms::group_exec | fs::perms::others_read |
+                             fs::perms::others_exec);
+    int fds[2];
+    if (pipe(fds) != 0) return -1;
+    const pid_t child = fork();
+    if (child == 0) {
+        close(fds[0]);
+        if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) _exit(90);
+        if (access(dir.c_str(), W_OK) == 0) _exit(91); // the test could not take the right away
+        std::string out;
+        const int code = body(out);
+        if (!out.empty() && write(fds[1], out.data(), out.size()) < 0) _exit(92);
+        _exit(code);
+    }
+    close(fds[1]);
+    char buf[512];
+    for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;)
+        message.append(buf, static_cast<std::size_t>(n));
+    close(fds[0]);
+    int status = 0;
+    waitpid(child, &status, 0);
+    fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+} // namespace
+
+TEST(ResultStore, ReadsADatabaseInADirectoryItCannotWrite) {
+    // A WAL database needs a -shm file to be read, which SQLite cannot make in a read-only
+    // directory: the reader must fall back to the file alone, and refuse, saying why, when a
+    // -wal file beside it may hold what the file lacks.
+    const fs::path dir = test::freshStoreDir("readonly-dir");
+    const fs::path db = dir / "c.sqlite";
+    {
+        ResultStore store = ResultStore::openForWriting(db);
+        const auto c = store.upsertCampaign("one", "one.toml", "text", "hash");
+        const auto t = store.addTask(c, spec("k1", 0.63, 1e-2));
+        store.addTask(c, spec("k2", 0.64, 1e-2));
+        store.markRunning(t, "host", "v1");
+        store.markDone(t, fakeResult(0.003, 0.0125), 1.5);
+    }
+    fs::remove(dir / "c.sqlite.lock");
+    ASSERT_FALSE(fs::exists(dir / "c.sqlite-shm"));
+    ASSERT_FALSE(fs::exists(dir / "c.sqlite-wal"));
+    const std::string before = readBytes(db);
+    fs::permissions(db, fs::perms::others_read | fs::perms::group_read, fs::perm_options::add);
+    std::string message;
+    const int code = inChildThatCannotWrite(
+        dir,
+        [&](std::string& out) {
+            try {
+                ResultStore store = ResultStore::openForReading(db);
+                const auto records = readResults({db}, "");
+                out = std::to_string(store.campaignTasks(1).size()) + " tasks, " +
+                      std::to_string(records.size()) + " results";
+                return records.size() == 1 && records[0].sigma.value == 0.003 ? 0 : 1;
+            } catch (const Error& e) {
+                out = e.what();
+                return 2;
+            }
+        },
+        message);
+    EXPECT_EQ(code, 0) << message;
+    EXPECT_EQ(message, "2 tasks, 1 results");
+    EXPECT_FALSE(fs::exists(dir / "c.sqlite-shm"));
+    EXPECT_EQ(readBytes(db), before);
+
+    // A -wal left beside it (a writer killed elsewhere): reading the file alone could miss
+    // results, so it is refused with a message that names the file and the way out.
+    {
+        std::ofstream wal(dir / "c.sqlite-wal");
+        wal << "not empty";
+    }
+    fs::permissions(dir / "c.sqlite-wal", fs::perms::others_read, fs::perm_options::add);
+    message.clear();
+    const int refused = inChildThatCannotWrite(
+        dir,
+        [&](std::string& out) {
+            try {
+                ResultStore::openForReading(db);
+                return 1;
+            } catch (const Error& e) {
+                out = e.what();
+                return e.code() == ErrorCode::Storage ? 0 : 3;
+            }
+        },
+        message);
+    EXPECT_EQ(refused, 0) << message;
+    EXPECT_NE(message.find("c.sqlite-wal"), std::string::npos) << message;
+    EXPECT_NE(message.find("copy both to a writable directory"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(readBytes(db), before);
 }
