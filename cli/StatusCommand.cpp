@@ -21,6 +21,7 @@
 #include "store/RunFile.hpp"
 #include "store/UtcTime.hpp"
 #include "sweep/Campaign.hpp"
+#include "sweep/CampaignRun.hpp"
 #include "sweep/Progress.hpp"
 
 namespace jamsweep::cli {
@@ -308,6 +309,63 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
     all.insert(all.end(), processes.begin(), processes.end());
 }
 
+// What `run FILE` would change in a campaign's database: a file never run, or one edited since
+// the database took its text (status otherwise counts the stored tasks only, and an edit would go
+// unseen until the next run). Nothing when the file is the text run.
+void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
+    const std::vector<TaskSpec> specs = campaignTaskSpecs(c); // validates the grid, too
+    auto costOf = [](const std::vector<const TaskSpec*>& v) {
+        double cost = 0.0;
+        for (const TaskSpec* t : v)
+            cost += t->cost;
+        return cost;
+    };
+    std::vector<const TaskSpec*> all;
+    for (const TaskSpec& t : specs)
+        all.push_back(&t);
+    std::error_code ec;
+    if (!std::filesystem::exists(db, ec)) {
+        std::printf("%s: not run yet (no %s): %zu tasks, %s particle-steps; `jamsweep run %s` "
+                    "starts it\n",
+                    c.path.c_str(), db.c_str(), specs.size(), particleSteps(costOf(all)).c_str(),
+                    c.path.c_str());
+        return;
+    }
+    ResultStore store = ResultStore::openForReading(db);
+    for (const StoredCampaign& stored : store.campaigns()) {
+        if (stored.name != c.name) continue;
+        if (stored.text == c.text) return;
+        std::set<std::string> have;
+        for (const TaskRow& row : store.campaignTasks(stored.id))
+            have.insert(row.spec.key);
+        std::vector<const TaskSpec*> added;
+        std::set<std::string> keys;
+        for (const TaskSpec& t : specs) {
+            keys.insert(t.key);
+            if (!have.count(t.key)) added.push_back(&t);
+        }
+        std::size_t dropped = 0;
+        for (const std::string& k : have)
+            dropped += keys.count(k) ? 0 : 1;
+        if (added.empty() && dropped == 0)
+            std::printf("%s differs from the text campaign %s was run with, with the same tasks "
+                        "(the next run stores the new text)\n",
+                        c.path.c_str(), c.name.c_str());
+        else
+            std::printf("%s differs from the text campaign %s was run with: `jamsweep run` adds "
+                        "%zu task%s (%s particle-steps, not counted above) and drops %zu from the "
+                        "campaign (their results kept)\n",
+                        c.path.c_str(), c.name.c_str(), added.size(), added.size() == 1 ? "" : "s",
+                        particleSteps(costOf(added)).c_str(), dropped);
+        return;
+    }
+    std::printf("%s: campaign %s is not in %s yet: %zu tasks, %s particle-steps; `jamsweep run "
+                "%s%s` adds it\n",
+                c.path.c_str(), c.name.c_str(), db.c_str(), specs.size(),
+                particleSteps(costOf(all)).c_str(), c.path.c_str(),
+                db == defaultDatabasePath(c) ? "" : (" --db " + db.string()).c_str());
+}
+
 } // namespace
 
 void addStatusCommand(CLI::App& app) {
@@ -324,11 +382,27 @@ void addStatusCommand(CLI::App& app) {
     cmd->callback([targets, db, threads]() {
         // --db is the database of the campaign files given (as for query); databases named
         // directly are read as well.
+        // A campaign file whose database does not exist yet is not an error: it is described
+        // (its tasks and cost) after the table, as an edited one is.
         std::vector<std::filesystem::path> paths;
-        if (!db->empty()) paths.push_back(*db);
-        for (const std::string& t : *targets)
-            if (db->empty() || !isCampaignFile(t)) paths.push_back(resolveDatabase(t, ""));
-        if (paths.empty()) paths.push_back(resolveDatabase("", "")); // throws: names what to give
+        std::vector<std::pair<Campaign, std::filesystem::path>> files;
+        std::error_code ec;
+        if (!db->empty() && std::filesystem::exists(*db, ec)) paths.push_back(*db);
+        for (const std::string& t : *targets) {
+            if (!isCampaignFile(t)) {
+                paths.push_back(resolveDatabase(t, ""));
+                continue;
+            }
+            Campaign c = loadCampaign(t);
+            const std::filesystem::path where =
+                db->empty() ? defaultDatabasePath(c) : std::filesystem::path(*db);
+            if (db->empty() && std::filesystem::exists(where, ec)) paths.push_back(where);
+            files.emplace_back(std::move(c), where);
+        }
+        if (paths.empty() && files.empty())
+            paths.push_back(resolveDatabase("", "")); // throws: names what to give
+        if (!db->empty() && files.empty() && paths.empty())
+            paths.push_back(*db); // --db alone: refused by the open below, naming it
         paths = distinctDatabases(paths);
         const int cores =
             *threads > 0 ? *threads : std::max(1u, std::thread::hardware_concurrency());
@@ -336,6 +410,11 @@ void addStatusCommand(CLI::App& app) {
         std::vector<ResultStore> stores;
         for (const std::filesystem::path& path : paths)
             stores.push_back(ResultStore::openForReading(path));
+        if (stores.empty()) { // campaign files never run: nothing stored to count
+            for (const auto& [c, where] : files)
+                printFileChanges(c, where);
+            return;
+        }
         std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
                     "failed", "left (p-steps)", "ETA");
         const RateMachine where = rateMachine(stores);
@@ -440,6 +519,8 @@ void addStatusCommand(CLI::App& app) {
             printReruns(store);
         for (ResultStore& store : stores)
             printFailures(store);
+        for (const auto& [c, where] : files)
+            printFileChanges(c, where);
     });
 }
 

@@ -376,6 +376,44 @@ TEST(StatusCommand, CountsByStatus) {
 
 // A rerun of fill-correlations --rerun that waits in its <run file>.rerun is listed, with its task,
 // and said to be running while the database's rerun lock is held.
+TEST(StatusCommand, ACampaignFileNotRunOrEditedSaysWhatRunWouldDo) {
+    // Status counts the stored tasks; a file never run, or edited since, would otherwise go
+    // unseen (exit 4 "no such database", or 0 pending for an edited grid).
+    const fs::path d = freshDir("status-file");
+    const fs::path file = d / "small.toml";
+    std::ofstream(file) << kSmall;
+    const Outcome fresh = sh("status " + file.string());
+    EXPECT_EQ(fresh.exit_code, 0) << fresh.out;
+    EXPECT_NE(fresh.out.find("not run yet"), std::string::npos) << fresh.out;
+    EXPECT_NE(fresh.out.find(": 4 tasks, "), std::string::npos) << fresh.out;
+    EXPECT_FALSE(fs::exists(d / "small.sqlite")) << "status must not create the database";
+    ASSERT_EQ(sh("run " + file.string() + " --threads 2").exit_code, 0);
+    const Outcome same = sh("status " + file.string());
+    EXPECT_EQ(same.out.find("differs"), std::string::npos) << same.out;
+    std::string text = kSmall;
+    text.replace(text.find("nu = [0.60, 0.64]"), 17, "nu = [0.64, 0.66, 0.68]");
+    std::ofstream(file) << text;
+    const Outcome edited = sh("status " + file.string());
+    EXPECT_EQ(edited.exit_code, 0) << edited.out;
+    EXPECT_NE(edited.out.find("       0        0        4        0"), std::string::npos)
+        << edited.out;
+    EXPECT_NE(edited.out.find("differs from the text campaign small was run with: `jamsweep run` "
+                              "adds 4 tasks"),
+              std::string::npos)
+        << edited.out;
+    EXPECT_NE(edited.out.find("drops 2 from the campaign"), std::string::npos) << edited.out;
+    // Another campaign's file against this database: not in it yet.
+    std::string other = kSmall;
+    other.replace(other.find("name = \"small\""), 14, "name = \"other\"");
+    std::ofstream(d / "other.toml") << other;
+    const Outcome absent =
+        sh("status " + (d / "other.toml").string() + " --db " + (d / "small.sqlite").string());
+    EXPECT_NE(absent.out.find("campaign other is not in"), std::string::npos) << absent.out;
+    EXPECT_NE(absent.out.find("--db " + (d / "small.sqlite").string() + "` adds it"),
+              std::string::npos)
+        << absent.out;
+}
+
 TEST(StatusCommand, ListsTheRerunsThatWaitInTheirSideFiles) {
     const fs::path d = freshDir("status-rerun");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
