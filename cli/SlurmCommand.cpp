@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <regex>
 #include <string>
@@ -11,6 +12,7 @@
 #include "cli/NumberValidators.hpp"
 #include "engine/Error.hpp"
 #include "sweep/Campaign.hpp"
+#include "sweep/TaskIdentity.hpp"
 
 namespace jamsweep::cli {
 
@@ -55,8 +57,24 @@ std::filesystem::path absolutePath(const std::string& p) {
     return out;
 }
 
+// The script's last line: a checksum of the text before it, so that a later `slurm` can tell a
+// script it wrote and nobody changed (replaced) from one edited by hand, as docs/cluster.md
+// invites for the srun line (kept: refused).
+constexpr const char* kChecksumPrefix = "# jamsweep slurm checksum ";
+
+std::string withChecksum(const std::string& text) {
+    return text + kChecksumPrefix + fnv1aHex(text) + "\n";
+}
+
+bool unchangedSinceWritten(const std::string& text) {
+    const std::size_t at = text.rfind(kChecksumPrefix);
+    if (at == std::string::npos) return false;
+    return withChecksum(text.substr(0, at)) == text;
+}
+
 // Written beside the target and renamed over it, so that a failed write leaves an older script
-// whole. A `.partial` already there is someone else's: refused, not removed.
+// whole. A `.partial` already there is someone else's: refused, not removed. So is a script there
+// that jamsweep did not write or that was edited since.
 void writeReplacing(const std::filesystem::path& script, const std::string& text) {
     namespace fs = std::filesystem;
     const fs::path partial = script.string() + ".partial";
@@ -65,6 +83,14 @@ void writeReplacing(const std::filesystem::path& script, const std::string& text
                     script.string() + ": cannot write the script (" + why + ")");
     };
     std::error_code ec;
+    if (fs::exists(fs::symlink_status(script, ec))) {
+        std::ifstream in(script);
+        const std::string old((std::istreambuf_iterator<char>(in)), {});
+        if (old != text && !unchangedSinceWritten(old))
+            throwInvalid(script.string() +
+                         " exists and is not a script slurm wrote, or was edited since; remove "
+                         "it or give --output another file");
+    }
     if (fs::exists(fs::symlink_status(partial, ec))) fail(partial.string() + " is in the way");
     {
         std::ofstream out(partial);
@@ -189,7 +215,8 @@ void addSlurmCommand(CLI::App& app) {
         std::string targets;
         for (const std::filesystem::path& campaign : campaigns)
             targets += (targets.empty() ? "" : " ") + quoted(campaign.string());
-        writeReplacing(script, sbatchScript(*o, cs, binary, campaigns)); // the latter may refuse
+        // sbatchScript may refuse
+        writeReplacing(script, withChecksum(sbatchScript(*o, cs, binary, campaigns)));
         std::printf("wrote %s (%d nodes, time limit %s)\n"
                     "submit it:      sbatch %s\n"
                     "watch it:       jamsweep status %s   (see docs/cluster.md while it runs)\n"

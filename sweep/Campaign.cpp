@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "engine/Error.hpp"
+#include "sweep/TaskIdentity.hpp"
 
 namespace jamsweep {
 
@@ -488,9 +489,14 @@ void CampaignParser::checkAxis(const Axis& axis) const {
             fail(line, key, "nu must be in (0, " + fmt(kMaxVolumeFraction) + "], got " + fmt(v));
         if (is_pi && !(v > 0.0)) fail(line, key, "pi must be > 0, got " + fmt(v));
         if (!is_nu && !is_pi && !(v > 0.0)) fail(line, key, "gamma must be > 0, got " + fmt(v));
-        if (auto [it, fresh] = seen.emplace(v, i); !fresh)
+        // Tasks are keyed by the value to 12 significant digits (canonicalGridValue): two values
+        // alike there would be one task, so they are a duplicate too.
+        if (auto [it, fresh] = seen.emplace(canonicalGridValue(v), i); !fresh)
             fail(line, axis.keyOf(i),
-                 "duplicate of " + axis.keyOf(it->second) + " = " + fmt(v) +
+                 "duplicate of " + axis.keyOf(it->second) + " = " + fmt(axis.values[it->second]) +
+                     (axis.values[it->second] == v
+                          ? std::string()
+                          : " to the 12 significant digits a task is keyed by") +
                      " (each grid point is run once per seed)");
     }
 }

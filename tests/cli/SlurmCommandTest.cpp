@@ -172,12 +172,26 @@ TEST(SlurmCommand, AnUnwritableScriptIsAStorageErrorAndLeavesNothing) {
     EXPECT_NE(o.out.find("cannot write the script"), std::string::npos) << o.out;
     EXPECT_EQ(o.out.find('\n'), o.out.size() - 1) << "one line: " << o.out;
     EXPECT_FALSE(fs::exists(d / "no-such-dir"));
-    // Over an existing script, the new one replaces it whole (and no partial file is left).
+    // A file there that slurm did not write is refused and left as it was.
     std::ofstream(d / "job.sbatch") << "old\n";
+    const auto foreign = runJamsweep("slurm " + (d / "c.toml").string() + " --output " +
+                                     (d / "job.sbatch").string());
+    EXPECT_EQ(foreign.exit_code, 2) << foreign.out;
+    EXPECT_NE(foreign.out.find("is not a script slurm wrote, or was edited since"),
+              std::string::npos)
+        << foreign.out;
+    EXPECT_EQ(slurp(d / "job.sbatch"), "old\n");
+    fs::remove(d / "job.sbatch");
+    ASSERT_EQ(runJamsweep("slurm " + (d / "c.toml").string() + " --output " +
+                          (d / "job.sbatch").string() + " --time 01:00:00")
+                  .exit_code,
+              0);
+    // One slurm wrote and nobody changed is replaced whole (and no partial file is left).
     const auto ok = runJamsweep("slurm " + (d / "c.toml").string() + " --output " +
                                 (d / "job.sbatch").string());
     ASSERT_EQ(ok.exit_code, 0) << ok.out;
     EXPECT_EQ(slurp(d / "job.sbatch").rfind("#!/bin/bash\n", 0), 0u);
+    EXPECT_NE(slurp(d / "job.sbatch").find("#SBATCH --time=24:00:00\n"), std::string::npos);
     EXPECT_FALSE(fs::exists(d / "job.sbatch.partial"));
     EXPECT_TRUE((fs::status(d / "job.sbatch").permissions() & fs::perms::owner_exec) !=
                 fs::perms::none);
@@ -191,4 +205,13 @@ TEST(SlurmCommand, AnUnwritableScriptIsAStorageErrorAndLeavesNothing) {
     EXPECT_NE(blocked.out.find("in the way"), std::string::npos) << blocked.out;
     EXPECT_EQ(slurp(d / "job.sbatch"), before);
     EXPECT_TRUE(fs::is_directory(d / "job.sbatch.partial" / "x"));
+    fs::remove_all(d / "job.sbatch.partial");
+    // Edited by hand, as docs/cluster.md invites for srun's --mpi: kept, not overwritten.
+    std::string edited = before;
+    edited.replace(edited.find("srun "), 5, "srun --mpi=pmix ");
+    std::ofstream(d / "job.sbatch") << edited;
+    const auto kept = runJamsweep("slurm " + (d / "c.toml").string() + " --output " +
+                                  (d / "job.sbatch").string());
+    EXPECT_EQ(kept.exit_code, 2) << kept.out;
+    EXPECT_EQ(slurp(d / "job.sbatch"), edited);
 }

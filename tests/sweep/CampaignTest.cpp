@@ -397,6 +397,9 @@ TEST(Campaign, RefusesOutOfRangeValues) {
     expectRefused(edit("seeds =", "skin = 0"), "run.skin", 11);
     expectRefused(edit("seeds =", "skin = 2.0"), "run.skin", 11); // the engine's upper limit
     expectRefused(edit("nu =", "nu = [0.62, 0.62]"), "grid.nu[1]", 13, "duplicate");
+    // Alike to the 12 digits a task is keyed by: one task, so refused as well.
+    expectRefused(edit("nu =", "nu = [0.62, 0.620000000000001]"), "grid.nu[1]", 13,
+                  "duplicate of grid.nu[0] = 0.62 to the 12 significant digits");
 }
 
 TEST(Campaign, RefusesAnEmptyGrid) {
