@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/Packing.hpp"
@@ -35,6 +36,20 @@ double defaultTimeStep(ContactLawKind law) {
     return 0.05;
 }
 
+namespace {
+
+// The explicit dashpot relaxes a relative velocity at the rate eta/m_eff per contact, several
+// contacts at once in a packing; an explicit step is stable only well below m_eff/eta. At
+// eta = 10, runs at nu = 0.66 blow up at dt = 0.02 (dt eta/m_eff = 0.4) and are stable at
+// dt = 0.015; the limit 0.2 m_eff/eta (0.01 there, 0.1 at eta = 1) keeps a factor 1.5.
+// Infinite without damping.
+double dashpotStableTimeStep(double eta) {
+    const double m_eff = 0.5;
+    return eta > 0.0 ? 0.2 * m_eff / eta : std::numeric_limits<double>::infinity();
+}
+
+} // namespace
+
 double maxResolvedTimeStep(const SimulationConfig& c) {
     // Contacts between the smallest particles are the stiffest (hertz-relative) and the impact
     // speed that matters is about 1 a sqrt(k/m) or the shear velocity across a particle.
@@ -43,13 +58,7 @@ double maxResolvedTimeStep(const SimulationConfig& c) {
     const ContactLaw law = makeContactLaw(c.law, c.eta);
     const double tc =
         std::visit([&](const auto& l) { return l.contactTime(impact_speed, rsum_min); }, law);
-    // The explicit dashpot relaxes a relative velocity at the rate eta/m_eff per contact, several
-    // contacts at once in a packing; an explicit step is stable only well below m_eff/eta. At
-    // eta = 10, runs at nu = 0.66 blow up at dt = 0.02 (dt eta/m_eff = 0.4) and are stable at
-    // dt = 0.015; the limit 0.2 m_eff/eta (0.01 there, 0.1 at eta = 1) keeps a factor 1.5.
-    const double m_eff = 0.5;
-    const double dashpot = c.eta > 0.0 ? 0.2 * m_eff / c.eta : tc;
-    return std::min(tc / 10.0, dashpot);
+    return std::min(tc / 10.0, dashpotStableTimeStep(c.eta));
 }
 
 double effectiveTimeStep(const SimulationConfig& c) {
@@ -67,9 +76,14 @@ void validate(const SimulationConfig& c) {
     if (c.dt) require(std::isfinite(*c.dt) && *c.dt > 0.0, "dt must be > 0, got " + fmt(*c.dt));
     const double dt = effectiveTimeStep(c);
     const double dt_max = maxResolvedTimeStep(c);
-    require(dt <= dt_max, "dt = " + fmt(dt) + " does not resolve a contact (law " +
+    // Say which limit binds: the contact time, or the dashpot's stability.
+    const bool dashpot = dt_max == dashpotStableTimeStep(c.eta);
+    require(dt <= dt_max, "dt = " + fmt(dt) +
+                              (dashpot ? " is above the dashpot's stability limit (law "
+                                       : " does not resolve a contact (law ") +
                               std::string(lawName(c.law)) + " with eta = " + fmt(c.eta) +
-                              " needs dt <= " + fmt(dt_max) + ")");
+                              " needs dt <= " + fmt(dt_max) +
+                              (dashpot ? ", 0.1 / eta)" : ", a tenth of the contact time)"));
     require(std::isfinite(c.equilibrate_strain) && c.equilibrate_strain >= 0.0,
             "equil-strain must be >= 0, got " + fmt(c.equilibrate_strain));
     require(std::isfinite(c.production_strain) && c.production_strain > 0.0,

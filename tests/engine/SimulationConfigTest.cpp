@@ -42,7 +42,23 @@ TEST(SimulationConfig, RejectsBadValuesNamingThem) {
     EXPECT_NE(with([](auto& c) { c.n = 0; }).find("n must"), std::string::npos);
     EXPECT_NE(with([](auto& c) { c.dt = 0.0; }).find("dt"), std::string::npos);
     EXPECT_NE(with([](auto& c) { c.dt = -0.01; }).find("dt"), std::string::npos);
-    EXPECT_NE(with([](auto& c) { c.dt = 1.0; }).find("does not resolve"), std::string::npos);
+    // The message names the limit that binds: at eta = 1 the dashpot's 0.1, without damping
+    // the contact time's tenth (0.222 at eta = 0 for the linear law).
+    EXPECT_NE(with([](auto& c) { c.dt = 1.0; })
+                  .find("above the dashpot's stability limit (law "
+                        "linear with eta = 1 needs dt <= 0.1, 0.1 "
+                        "/ eta)"),
+              std::string::npos)
+        << with([](auto& c) { c.dt = 1.0; });
+    EXPECT_NE(with([](auto& c) {
+                  c.dt = 1.0;
+                  c.eta = 0.0;
+              }).find("does not resolve a contact (law linear with eta = 0 needs dt <= 0.22"),
+              std::string::npos)
+        << with([](auto& c) {
+               c.dt = 1.0;
+               c.eta = 0.0;
+           });
     EXPECT_NE(with([](auto& c) { c.production_strain = 1e-6; }).find("prod-strain"),
               std::string::npos);
     EXPECT_NE(with([](auto& c) { c.n = 8; }).find("too small"), std::string::npos);

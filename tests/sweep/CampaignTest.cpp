@@ -379,7 +379,7 @@ TEST(Campaign, RefusesOutOfRangeValues) {
     expectRefused(edit("eta =", "eta = -1.0"), "model.eta", 6);
     expectRefused(edit("dt =", "dt = 0"), "run.dt", 8, "> 0");
     expectRefused(edit("dt =", "dt = -0.01"), "run.dt", 8);
-    expectRefused(edit("dt =", "dt = 1.0"), "run.dt", 8, "does not resolve"); // the engine's check
+    expectRefused(edit("dt =", "dt = 1.0"), "run.dt", 8, "stability limit"); // the engine's check
     expectRefused(edit("equilibrate_strain =", "equilibrate_strain = -1.0"),
                   "run.equilibrate_strain", 9);
     expectRefused(edit("production_strain =", "production_strain = -1.0"), "run.production_strain",
