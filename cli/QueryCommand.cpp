@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "analysis/CriticalPoint.hpp"
+#include "analysis/NumberText.hpp"
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
 #include "engine/ContactLaw.hpp"
@@ -149,8 +151,17 @@ void addQueryCommand(CLI::App& app) {
             if (!campaign.empty() && campaign != name)
                 throwInvalid("campaign: " + campaign + " is not the campaign of " + opt->target +
                              " (" + name + ")");
-            if (cmd->count("--sql") == 0) campaign = name;
+            if (cmd->count("--sql") > 0)
+                throwInvalid("sql: the statement replaces the campaign selection of " +
+                             opt->target + "; give the database alone");
+            campaign = name;
         }
+        for (const auto& [option, bound] :
+             {std::pair{"nu-min", opt->nu_min}, std::pair{"nu-max", opt->nu_max},
+              std::pair{"gamma-min", opt->gamma_min}, std::pair{"gamma-max", opt->gamma_max}})
+            if (bound && !(std::isfinite(*bound) && *bound > 0.0))
+                throwInvalid(std::string(option) + ": must be a positive number, got " +
+                             analysis::numberText(*bound, "%g"));
         if (cmd->count("--sql") > 0) {
             for (const char* filter :
                  {"--campaign", "--law", "--nu-min", "--nu-max", "--gamma-min", "--gamma-max"})

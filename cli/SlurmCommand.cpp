@@ -85,11 +85,13 @@ void writeReplacing(const std::filesystem::path& script, const std::string& text
     std::error_code ec;
     if (fs::exists(fs::symlink_status(script, ec))) {
         std::ifstream in(script);
+        if (!in) fail("it exists and cannot be read to tell whether slurm wrote it");
         const std::string old((std::istreambuf_iterator<char>(in)), {});
         if (old != text && !unchangedSinceWritten(old))
             throwInvalid(script.string() +
-                         " exists and is not a script slurm wrote, or was edited since; remove "
-                         "it or give --output another file");
+                         " exists and is not a script slurm wrote, or was edited since (or was "
+                         "written before build 8184db3, without a checksum line); remove it or "
+                         "give --output another file");
     }
     if (fs::exists(fs::symlink_status(partial, ec))) fail(partial.string() + " is in the way");
     {

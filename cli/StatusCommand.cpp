@@ -324,11 +324,13 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
     for (const TaskSpec& t : specs)
         all.push_back(&t);
     std::error_code ec;
+    const std::string db_option =
+        db == defaultDatabasePath(c) ? std::string() : " --db " + db.string();
     if (!std::filesystem::exists(db, ec)) {
-        std::printf("%s: not run yet (no %s): %zu tasks, %s particle-steps; `jamsweep run %s` "
+        std::printf("%s: not run yet (no %s): %zu tasks, %s particle-steps; `jamsweep run %s%s` "
                     "starts it\n",
                     c.path.c_str(), db.c_str(), specs.size(), particleSteps(costOf(all)).c_str(),
-                    c.path.c_str());
+                    c.path.c_str(), db_option.c_str());
         return;
     }
     ResultStore store = ResultStore::openForReading(db);
@@ -338,32 +340,45 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
         std::set<std::string> have;
         for (const TaskRow& row : store.campaignTasks(stored.id))
             have.insert(row.spec.key);
-        std::vector<const TaskSpec*> added;
+        // A task new to this campaign that another campaign of the database finished is only
+        // linked by the run: it costs nothing.
+        auto done = store.database().prepare("SELECT 1 FROM tasks WHERE key = ? AND status = "
+                                             "'done'");
+        std::vector<const TaskSpec*> added, to_run;
         std::set<std::string> keys;
         for (const TaskSpec& t : specs) {
             keys.insert(t.key);
-            if (!have.count(t.key)) added.push_back(&t);
+            if (have.count(t.key)) continue;
+            added.push_back(&t);
+            done.reset();
+            done.bind(1, t.key);
+            if (!done.step()) to_run.push_back(&t);
         }
         std::size_t dropped = 0;
         for (const std::string& k : have)
             dropped += keys.count(k) ? 0 : 1;
+        const std::size_t linked = added.size() - to_run.size();
         if (added.empty() && dropped == 0)
             std::printf("%s differs from the text campaign %s was run with, with the same tasks "
                         "(the next run stores the new text)\n",
                         c.path.c_str(), c.name.c_str());
         else
             std::printf("%s differs from the text campaign %s was run with: `jamsweep run` adds "
-                        "%zu task%s (%s particle-steps, not counted above) and drops %zu from the "
-                        "campaign (their results kept)\n",
+                        "%zu task%s (%s particle-steps, not counted above%s) and drops %zu from "
+                        "the campaign (their results kept)\n",
                         c.path.c_str(), c.name.c_str(), added.size(), added.size() == 1 ? "" : "s",
-                        particleSteps(costOf(added)).c_str(), dropped);
+                        particleSteps(costOf(to_run)).c_str(),
+                        linked == 0 ? ""
+                                    : ("; " + std::to_string(linked) +
+                                       " of them done already under another campaign")
+                                          .c_str(),
+                        dropped);
         return;
     }
     std::printf("%s: campaign %s is not in %s yet: %zu tasks, %s particle-steps; `jamsweep run "
                 "%s%s` adds it\n",
                 c.path.c_str(), c.name.c_str(), db.c_str(), specs.size(),
-                particleSteps(costOf(all)).c_str(), c.path.c_str(),
-                db == defaultDatabasePath(c) ? "" : (" --db " + db.string()).c_str());
+                particleSteps(costOf(all)).c_str(), c.path.c_str(), db_option.c_str());
 }
 
 } // namespace
@@ -387,22 +402,26 @@ void addStatusCommand(CLI::App& app) {
         std::vector<std::filesystem::path> paths;
         std::vector<std::pair<Campaign, std::filesystem::path>> files;
         std::error_code ec;
-        if (!db->empty() && std::filesystem::exists(*db, ec)) paths.push_back(*db);
+        std::set<std::filesystem::path> seen_files;
         for (const std::string& t : *targets) {
             if (!isCampaignFile(t)) {
                 paths.push_back(resolveDatabase(t, ""));
                 continue;
             }
             Campaign c = loadCampaign(t);
+            if (!seen_files.insert(std::filesystem::weakly_canonical(c.path, ec)).second)
+                continue; // named twice
             const std::filesystem::path where =
                 db->empty() ? defaultDatabasePath(c) : std::filesystem::path(*db);
             if (db->empty() && std::filesystem::exists(where, ec)) paths.push_back(where);
             files.emplace_back(std::move(c), where);
         }
+        // --db: the campaign files' database, described as not run yet when it is missing; with
+        // no campaign file a missing one is refused by the open below, naming it.
+        if (!db->empty() && (files.empty() || std::filesystem::exists(*db, ec)))
+            paths.insert(paths.begin(), *db);
         if (paths.empty() && files.empty())
             paths.push_back(resolveDatabase("", "")); // throws: names what to give
-        if (!db->empty() && files.empty() && paths.empty())
-            paths.push_back(*db); // --db alone: refused by the open below, naming it
         paths = distinctDatabases(paths);
         const int cores =
             *threads > 0 ? *threads : std::max(1u, std::thread::hardware_concurrency());

@@ -21,7 +21,7 @@ namespace {
 // A file: URI of the path, with every byte but the unreserved ones and '/' percent-encoded.
 std::string fileUri(const std::filesystem::path& path) {
     static const char* hex = "0123456789ABCDEF";
-    std::string uri = "file:";
+    std::string uri = "file://"; // and the absolute path's own '/': no authority
     for (unsigned char c : std::filesystem::absolute(path).string()) {
         if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
             uri += static_cast<char>(c);

@@ -285,23 +285,28 @@ ResultStore ResultStore::openForReading(const std::filesystem::path& path) {
     } catch (const Error& e) {
         // A WAL database needs a -shm file beside it even to be read; in a directory this
         // process cannot write (a shared read-only results directory), SQLite cannot make one.
-        // Nothing can write a WAL there either, so the file alone is the whole database, and
-        // it is read as immutable, unless a -wal file left beside it may hold results the file
-        // lacks.
+        // Then the file alone is read, as immutable (no locks, no WAL), but only when nothing
+        // beside it says a writer is at work or left results not yet in the file: no -wal (even
+        // empty: an open writer that has not written yet) and no -journal. SQLite keeps those
+        // beside the file a link points to, so the checks look there.
         const int primary = e.detail() & 0xff;
+        const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
+        const std::filesystem::path file = ec ? path : real;
         const std::filesystem::path dir =
-            path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+            file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
         if ((primary != SQLITE_READONLY && primary != SQLITE_CANTOPEN) ||
             access(dir.c_str(), W_OK) == 0)
             throw;
-        const std::filesystem::path wal = path.string() + "-wal";
-        if (std::filesystem::exists(wal, ec) && std::filesystem::file_size(wal, ec) > 0)
-            throw Error(ErrorCode::Storage,
-                        path.string() + ": cannot be read in a directory this process cannot " +
-                            "write while " + wal.filename().string() +
-                            " beside it may hold results not yet in the file; copy both to a " +
-                            "writable directory");
-        store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::Immutable);
+        for (const char* suffix : {"-wal", "-journal"}) {
+            const std::filesystem::path side = file.string() + suffix;
+            if (std::filesystem::exists(std::filesystem::symlink_status(side, ec)))
+                throw Error(ErrorCode::Storage,
+                            path.string() + ": cannot be read in a directory this process " +
+                                "cannot write while " + side.string() +
+                                " beside it may hold results not yet in the file, or a writer " +
+                                "is at work; copy both to a writable directory");
+        }
+        store.m_db = std::make_unique<sql::Database>(file, sql::Database::Mode::Immutable);
         store.checkSchema(false);
     }
     if (store.m_schema_version == 1) store.m_db->exec(kReadV1Sql);
@@ -320,12 +325,10 @@ void ResultStore::checkSchema(bool may_create) {
         // Only a file SQLite cannot parse is "not a database"; a lock, a permission or a
         // read-only directory is trouble reading one.
         const int primary = e.detail() & 0xff;
-        const bool foreign = primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT;
-        throw Error(ErrorCode::Storage,
-                    m_path.string() +
-                        (foreign ? ": not a jamsweep database (" : ": cannot read the database (") +
-                        e.what() + ")",
-                    e.detail());
+        const char* what = primary == SQLITE_NOTADB    ? ": not a jamsweep database ("
+                           : primary == SQLITE_CORRUPT ? ": damaged, or not a jamsweep database ("
+                                                       : ": cannot read the database (";
+        throw Error(ErrorCode::Storage, m_path.string() + what + e.what() + ")", e.detail());
     }
     if (app == 0 && version == 0 && objects == 0) {
         if (!may_create)

@@ -465,11 +465,16 @@ void CampaignParser::readPoints(const toml::node& n, Campaign& c) {
             fail(*t->get("gamma"), key + ".gamma", "gamma must be > 0, got " + fmt(p.gamma));
         if (const toml::node* s = t->get("seeds")) p.seeds = readSeeds(*s, key + ".seeds");
         for (std::uint64_t seed : p.seeds.empty() ? c.seeds : p.seeds)
-            if (auto [it, fresh] = seen.emplace(std::tuple(p.value, p.gamma, seed), i); !fresh)
+            // alike to the 12 digits a task is keyed by: one task (as for the grid's lists)
+            if (auto [it, fresh] = seen.emplace(
+                    std::tuple(canonicalGridValue(p.value), canonicalGridValue(p.gamma), seed), i);
+                !fresh)
                 fail(el, key,
                      "repeats grid.points[" + std::to_string(it->second) + "] (" + first + " = " +
                          fmt(p.value) + ", gamma = " + fmt(p.gamma) + ", seed " +
-                         std::to_string(seed) + "): each task is run once");
+                         std::to_string(seed) +
+                         ", to the 12 significant digits a task is keyed by): each task is run "
+                         "once");
         c.points.push_back(std::move(p));
         m_point_lines.push_back(lineOf(el));
     }

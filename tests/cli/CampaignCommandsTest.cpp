@@ -316,18 +316,19 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
 }
 
 TEST(QueryCommand, BoundsPrintedToSixDigitsSelectTheirGridValue) {
-    // 10^-1.5 stored in full, asked for as the 6 digits fit and status print it.
+    // 10^-1.25 stored in full, asked for as the 6 digits fit and status print it, 0.0562341:
+    // below the value, so the upper bound needs the tolerance (the lower one would not).
     const fs::path d = freshDir("bounds");
     std::string text = kSmall;
-    text.replace(text.find("gamma = [5e-2, 2e-2]"), 20, "gamma = [3.1622776601683794e-2]");
+    text.replace(text.find("gamma = [5e-2, 2e-2]"), 20, "gamma = [5.6234132519034908e-2]");
     std::ofstream(d / "small.toml") << text;
     ASSERT_EQ(sh("run " + (d / "small.toml").string() + " --threads 2").exit_code, 0);
     const Outcome o = sh("query " + (d / "small.sqlite").string() +
-                         " --format csv --gamma-min 0.0316228 --gamma-max 0.0316228 --nu-min "
+                         " --format csv --gamma-min 0.0562341 --gamma-max 0.0562341 --nu-min "
                          "0.64 --nu-max 0.64");
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_EQ(lines(o.out), 2) << o.out; // the header and the one task at nu 0.64
-    EXPECT_NE(o.out.find(",0.0316227766"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find(",0.0562341325"), std::string::npos) << o.out;
 }
 
 TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
@@ -340,6 +341,10 @@ TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
         {"query " + db + " --law linear --sql \"SELECT 1\"", "--law into it"},
         {"query " + (dir / "small.toml").string() + " --db " + db + " --campaign other",
          "other is not the campaign of"},
+        {"query " + (dir / "small.toml").string() + " --db " + db + " --sql \"SELECT 1\"",
+         "replaces the campaign selection"},
+        {"query " + db + " --gamma-min 0", "gamma-min: must be a positive number, got 0"},
+        {"query " + db + " --nu-max -0.5", "nu-max: must be a positive number, got -0.5"},
     };
     for (const auto& [args, word] : cases) {
         const Outcome o = sh(args);
@@ -389,6 +394,7 @@ TEST(StatusCommand, ACampaignFileNotRunOrEditedSaysWhatRunWouldDo) {
     EXPECT_FALSE(fs::exists(d / "small.sqlite")) << "status must not create the database";
     ASSERT_EQ(sh("run " + file.string() + " --threads 2").exit_code, 0);
     const Outcome same = sh("status " + file.string());
+    EXPECT_EQ(same.exit_code, 0) << same.out;
     EXPECT_EQ(same.out.find("differs"), std::string::npos) << same.out;
     std::string text = kSmall;
     text.replace(text.find("nu = [0.60, 0.64]"), 17, "nu = [0.64, 0.66, 0.68]");
@@ -412,6 +418,35 @@ TEST(StatusCommand, ACampaignFileNotRunOrEditedSaysWhatRunWouldDo) {
     EXPECT_NE(absent.out.find("--db " + (d / "small.sqlite").string() + "` adds it"),
               std::string::npos)
         << absent.out;
+    // Its tasks at nu 0.64 are small's, done: run only links them. Edited to add nu 0.60 as
+    // well, which small has done too, the tasks it adds cost nothing.
+    other.replace(other.find("nu = [0.60, 0.64]"), 17, "nu = [0.64]");
+    std::ofstream(d / "other.toml") << other;
+    ASSERT_EQ(sh("run " + (d / "other.toml").string() + " --db " + (d / "small.sqlite").string())
+                  .exit_code,
+              0);
+    other.replace(other.find("nu = [0.64]"), 11, "nu = [0.60, 0.64]");
+    std::ofstream(d / "other.toml") << other;
+    const Outcome linked =
+        sh("status " + (d / "other.toml").string() + " --db " + (d / "small.sqlite").string());
+    EXPECT_NE(linked.out.find("adds 2 tasks (0 particle-steps, not counted above; 2 of them done "
+                              "already under another campaign) and drops 0"),
+              std::string::npos)
+        << linked.out;
+    // A campaign file never run into a --db that does not exist: the run it suggests names it.
+    const Outcome elsewhere =
+        sh("status " + (d / "other.toml").string() + " --db " + (d / "new.sqlite").string());
+    EXPECT_EQ(elsewhere.exit_code, 0) << elsewhere.out;
+    EXPECT_NE(elsewhere.out.find("--db " + (d / "new.sqlite").string() + "` starts it"),
+              std::string::npos)
+        << elsewhere.out;
+    // A missing --db beside a database named directly is refused, not dropped.
+    const Outcome typo =
+        sh("status " + (d / "small.sqlite").string() + " --db " + (d / "typo.sqlite").string());
+    EXPECT_EQ(typo.exit_code, 4) << typo.out;
+    EXPECT_NE(typo.out.find("typo.sqlite: no such database"), std::string::npos) << typo.out;
+    EXPECT_FALSE(fs::exists(d / "new.sqlite"));
+    EXPECT_FALSE(fs::exists(d / "typo.sqlite"));
 }
 
 TEST(StatusCommand, ListsTheRerunsThatWaitInTheirSideFiles) {

@@ -674,4 +674,26 @@ TEST(ResultStore, ReadsADatabaseInADirectoryItCannotWrite) {
     EXPECT_NE(message.find("copy both to a writable directory"), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_EQ(readBytes(db), before);
+
+    // Through a link in another read-only directory: SQLite keeps the -wal beside the file the
+    // link points to, so that is where the check must look.
+    const fs::path links = test::freshStoreDir("readonly-link");
+    fs::create_symlink(db, links / "c.sqlite");
+    fs::permissions(dir, fs::perms::owner_write, fs::perm_options::remove); // not as root either
+    message.clear();
+    const int linked = inChildThatCannotWrite(
+        links,
+        [&](std::string& out) {
+            try {
+                ResultStore::openForReading(links / "c.sqlite");
+                return 1;
+            } catch (const Error& e) {
+                out = e.what();
+                return 0;
+            }
+        },
+        message);
+    fs::permissions(dir, fs::perms::owner_write, fs::perm_options::add);
+    EXPECT_EQ(linked, 0) << message;
+    EXPECT_NE(message.find((dir / "c.sqlite-wal").string()), std::string::npos) << message;
 }

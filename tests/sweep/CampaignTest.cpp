@@ -595,6 +595,10 @@ TEST(Campaign, RefusesBadExplicitPoints) {
     // the same task twice, here through the campaign's seeds 1 and 2
     expectRefused(points("[{ nu = 0.63, gamma = 1e-2 }, { nu = 0.63, gamma = 1e-2, seeds = [2] }]"),
                   "grid.points[1]", 13, "repeats grid.points[0]");
+    // alike to 12 digits: one task, so a repeat too
+    expectRefused(points("[{ nu = 0.63, gamma = 1e-2, seeds = [1] }, { nu = 0.630000000000001, "
+                         "gamma = 1e-2, seeds = [1] }]"),
+                  "grid.points[1]", 13, "to the 12 significant digits");
     // the engine's own check names the point
     expectRefused(points("[{ nu = 0.63, gamma = 1e-2 }, { nu = 0.63, gamma = 1e-14 }]"),
                   "grid.points[1]", 13, "the run would take");
