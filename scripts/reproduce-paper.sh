@@ -38,7 +38,7 @@ j=build/cli/jamsweep
 # The *-topup<k> campaigns are `jamsweep topup` files: more seeds where the runs so far left Sigma
 # or Pi above 3% (their headers say from which results they were planned).
 campaigns=(paper-linear paper-linear-seed2 paper-linear-topup1 paper-linear-topup2
-  paper-linear-topup3 paper-linear-topup4 paper-hertz
+  paper-linear-topup3 paper-linear-topup4 paper-linear-topup5 paper-hertz
   paper-hertz-seed2 paper-hertz-topup1 paper-hertz-topup2 constant-pressure)
 # Checks that run and are snapshotted with them but stay out of the paper's report (another N):
 # bench/finite_size.py sets finite-size (N = 500) and finite-size-4000 (N = 4000) against the

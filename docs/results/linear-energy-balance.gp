@@ -15,8 +15,8 @@ set ylabel 'ν (T/ka^2)^{3/2}'
 set xrange [7.79573e-17:0.00565877]
 set yrange [7.79573e-17:0.00565877]
 set key title 'ν'
-nus = "0.6 0.62 0.63 0.635 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
-colours = "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #8c564b #e377c2 #17becf #7f7f7f #bcbd22 #000080"
+nus = "0.645 0.65"
+colours = "#1f77b4 #d62728"
 plot for [i=1:words(nus)] 'linear-energy-balance.csv' skip 1 using 3:(abs($1-real(word(nus,i)))<1e-9 ? $5 : NaN):4:6 with xyerrorbars pt (i%13+1) lc rgb word(colours,i) title word(nus,i), \
      x with lines lw 2 lc rgb 'black' title 'ν T^{3/2} = ΣΓ (Eq. 7)', \
-     0.01275986702*x**1.069381647 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.07}'
+     0.02308865953*x**1.135821529 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.14}'
