@@ -48,13 +48,45 @@ double largerFinite(double a, double b) {
     return std::isfinite(b) ? std::max(a, b) : a;
 }
 
-// Runs in all so that rel * safety falls to the target under 1/sqrt(runs), and at least one more
-// when an error is missing, so that a scatter can be seen. Counted in double and clamped before
-// the cast: a mean near zero gives a huge ratio.
+// c4(n) = sqrt(2 / (n - 1)) Gamma(n / 2) / Gamma((n - 1) / 2): E[s] / sigma for n normal values.
+double c4(int n) {
+    const double k = static_cast<double>(n);
+    return std::sqrt(2.0 / (k - 1.0)) *
+           std::exp(std::lgamma(k / 2.0) - std::lgamma((k - 1.0) / 2.0));
+}
+
+// The relative error of the mean of one observable to plan on: its runs' combined error times the
+// safety factor, or the scatter of two or more runs over c4(n), whichever is larger (NaN if a run
+// has no error and there is no scatter).
+struct PlannedError {
+    double rel = NAN;
+    bool from_scatter = false;
+};
+PlannedError plannedError(const std::vector<ValueError>& runs, double safety) {
+    const double n = static_cast<double>(runs.size());
+    double mean = 0.0, err2 = 0.0;
+    for (const ValueError& r : runs)
+        mean += r.value / n, err2 += r.error * r.error;
+    PlannedError p;
+    p.rel = std::abs(std::sqrt(err2) / n / mean) * safety;
+    if (runs.size() >= 2) {
+        double ss = 0.0;
+        for (const ValueError& r : runs)
+            ss += (r.value - mean) * (r.value - mean);
+        const double scatter =
+            std::abs(std::sqrt(ss / (n - 1.0) / n) / mean) / c4(static_cast<int>(runs.size()));
+        if (!(p.rel >= scatter)) p = {scatter, true};
+    }
+    return p;
+}
+
+// Runs in all so that the planned error falls to the target under 1/sqrt(runs), and at least one
+// more when an error is missing, so that a scatter can be seen. Counted in double and clamped
+// before the cast: a mean near zero gives a huge ratio.
 int runsNeeded(int runs, double rel, bool missing_error, const TopUpOptions& o) {
     double needed = runs + 1.0;
     if (std::isfinite(rel)) {
-        const double ratio = rel * o.safety / o.target;
+        const double ratio = rel / o.target;
         needed = std::max(needed, std::ceil(runs * ratio * ratio - 1e-9));
     }
     if (missing_error) needed = std::max(needed, std::max(2.0, runs + 1.0));
@@ -96,20 +128,31 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<
     for (const StatePoint& p : table.points) {
         const double sigma_rel = std::abs(p.sigma.error / p.sigma.value);
         const double pi_rel = std::abs(p.pi.error / p.pi.value);
-        const double rel = largerFinite(sigma_rel, pi_rel);
         const bool missing_error = !std::isfinite(sigma_rel) || !std::isfinite(pi_rel);
-        if (!missing_error && rel * o.safety <= o.target) continue;
-        TopUpPoint t;
-        t.nu = p.nu, t.gamma = p.gamma, t.sigma_rel = sigma_rel, t.pi_rel = pi_rel;
-        t.runs = p.runs;
-        t.runs_needed = runsNeeded(p.runs, rel, missing_error, o);
-        std::set<std::uint64_t> used;
+        std::vector<ValueError> sigmas, pis;
+        std::vector<const ResultRecord*> mine;
         for (const ResultRecord& r : records)
             if (!r.constant_pressure && sameModel(r, table.model) && sameGridValue(r.nu, p.nu) &&
                 sameGridValue(r.gamma, p.gamma)) {
-                used.insert(static_cast<std::uint64_t>(r.seed));
-                protocols.emplace(r.equilibrate_strain, r.production_strain);
+                mine.push_back(&r);
+                sigmas.push_back(r.sigma);
+                pis.push_back(r.pi);
             }
+        const PlannedError ps = plannedError(sigmas, o.safety), pp = plannedError(pis, o.safety);
+        const double rel = largerFinite(ps.rel, pp.rel);
+        if (!missing_error && rel <= o.target) continue;
+        TopUpPoint t;
+        t.nu = p.nu, t.gamma = p.gamma, t.sigma_rel = sigma_rel, t.pi_rel = pi_rel;
+        t.runs = p.runs;
+        t.planned_rel = rel;
+        t.planned_on_scatter =
+            (std::isfinite(ps.rel) && ps.rel == rel) ? ps.from_scatter : pp.from_scatter;
+        t.runs_needed = runsNeeded(p.runs, rel, missing_error, o);
+        std::set<std::uint64_t> used;
+        for (const ResultRecord* r : mine) {
+            used.insert(static_cast<std::uint64_t>(r->seed));
+            protocols.emplace(r->equilibrate_strain, r->production_strain);
+        }
         for (const ListedTask& q : tasks)
             if (!q.constant_pressure && sameModel(q, table.model) && sameGridValue(q.nu, p.nu) &&
                 sameGridValue(q.gamma, p.gamma)) {

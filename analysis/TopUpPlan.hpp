@@ -14,8 +14,11 @@ namespace jamsweep::analysis {
 
 struct TopUpOptions {
     double target = 0.03; // relative error of Sigma and of Pi to reach, in (0, 1)
-    // Errors are multiplied by this before the runs are counted (>= 1): single-run blocking
-    // errors were measured 1.1-1.4x too small (docs/analysis.md).
+    // The runs' own (blocking) errors are multiplied by this before the runs are counted (>= 1):
+    // single-run blocking errors were measured 1.1-1.4x too small (docs/analysis.md). A scatter
+    // of two or more seeds is not a blocking error: it is divided by c4(n) instead, the mean of
+    // a sample standard deviation over the true one for n normal values (0.80 for 2, 0.89 for
+    // 3), and the larger of the two counts.
     double safety = 1.0;
     int max_new_runs = 8; // per state point, >= 1
     std::string law;      // empty: the records must hold one constant-volume model
@@ -24,7 +27,11 @@ struct TopUpOptions {
 struct TopUpPoint {
     double nu = 0.0, gamma = 0.0;
     double sigma_rel = 0.0, pi_rel = 0.0; // now (NaN where a run has no error)
-    int runs = 0;                         // finished runs so far
+    // The larger relative error of Sigma and Pi the runs are counted from: the runs' combined
+    // error times the safety factor, or the seeds' scatter over c4(n), whichever is larger.
+    double planned_rel = 0.0;
+    bool planned_on_scatter = false; // the scatter gave planned_rel
+    int runs = 0;                    // finished runs so far
     int queued = 0;      // pending or running tasks of the point, in any campaign (their runs come)
     int runs_needed = 0; // in all, before the max_new_runs cap
     std::vector<std::uint64_t> new_seeds; // the smallest seeds no task of the point has

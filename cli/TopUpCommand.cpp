@@ -62,6 +62,9 @@ std::string pointLine(const analysis::TopUpPoint& p) {
                   percent(p.sigma_rel).c_str(), percent(p.pi_rel).c_str(), p.runs,
                   p.runs == 1 ? "" : "s");
     std::string s = buf;
+    // A seed scatter is planned on over c4(n), not times the safety factor (TopUpOptions).
+    if (p.planned_on_scatter)
+        s += " (planned on their scatter / c4: " + percent(p.planned_rel) + ")";
     if (p.queued > 0) s += " + " + std::to_string(p.queued) + " queued";
     s += " -> " + std::to_string(p.runsInAll()) + " in all (+" +
          std::to_string(p.new_seeds.size()) + ")";
@@ -75,8 +78,8 @@ std::string campaignText(const TopUpArguments& a, const analysis::TopUpPlan& pla
     char head[400];
     std::snprintf(head, sizeof head,
                   "# Model: %s. %zu of %zu state points have a relative error of Sigma or Pi\n"
-                  "# above %g%% (errors x %g before counting); %zu new runs, %.3g "
-                  "particle-steps.\n",
+                  "# above %g%% (the runs' errors x %g, or a seed scatter / c4(n), the larger, "
+                  "before\n# counting); %zu new runs, %.3g particle-steps.\n",
                   analysis::describe(plan.model).c_str(), plan.points.size(), plan.points_checked,
                   100.0 * a.plan.target, a.plan.safety, plan.newRuns(), plan.cost);
     std::string sources;
@@ -164,10 +167,12 @@ void run(const TopUpArguments& a) {
     }
     const analysis::TopUpPlan plan =
         analysis::planTopUp(a.analysis.records(), listTasks(databases), a.plan);
-    std::printf("%s: %zu of %zu state points above %g%%%s\n",
-                analysis::describe(plan.model).c_str(), plan.points.size(), plan.points_checked,
-                100.0 * a.plan.target,
-                a.plan.safety > 1.0 ? (" (errors x " + number(a.plan.safety) + ")").c_str() : "");
+    std::printf(
+        "%s: %zu of %zu state points above %g%%%s\n", analysis::describe(plan.model).c_str(),
+        plan.points.size(), plan.points_checked, 100.0 * a.plan.target,
+        a.plan.safety > 1.0
+            ? (" (the runs' errors x " + number(a.plan.safety) + ", seed scatters / c4)").c_str()
+            : "");
     for (const analysis::TopUpPoint& p : plan.points)
         std::printf("  %s\n", pointLine(p).c_str());
     if (plan.pointsWithNewRuns() == 0) {

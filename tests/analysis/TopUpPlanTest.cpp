@@ -154,6 +154,48 @@ TEST(TopUpPlan, TheSafetyFactorAlsoChoosesThePoints) {
     EXPECT_EQ(plan.points[0].runs_needed, 2);
 }
 
+TEST(TopUpPlan, ASeedScatterIsPlannedOnOverC4NotTimesTheSafetyFactor) {
+    // Three seeds with Sigma 0.9, 1.0, 1.1 e-3 (2% each) and Pi alike at 2e-3 (1%): Sigma's
+    // scatter is 5.77% of the mean, its combined own error 1.15%. The safety factor is for
+    // blocking errors; a scatter is divided by c4(3) = 0.886 instead: 6.51%, so
+    // ceil(3 (6.51/3)^2) = 15 runs, whatever the safety factor (not 12 from the bare scatter,
+    // nor 18 from 5.77% x 1.25).
+    std::vector<ResultRecord> seeds;
+    for (int k = 0; k < 3; ++k) {
+        ResultRecord r = run(0.635, 1e-5, 0.01, k + 1);
+        r.sigma = {(0.9 + 0.1 * k) * 1e-3, 0.02 * (0.9 + 0.1 * k) * 1e-3};
+        seeds.push_back(r);
+    }
+    for (double safety : {1.0, 1.25}) {
+        TopUpOptions o;
+        o.safety = safety;
+        const TopUpPlan plan = planTopUp(seeds, {}, o);
+        ASSERT_EQ(plan.points.size(), 1u) << safety;
+        EXPECT_TRUE(plan.points[0].planned_on_scatter);
+        EXPECT_NEAR(plan.points[0].planned_rel, 0.1 / std::sqrt(3.0) / (std::sqrt(M_PI) / 2.0),
+                    1e-12);
+        EXPECT_EQ(plan.points[0].runs_needed, 15) << safety;
+        EXPECT_NEAR(plan.points[0].sigma_rel, 0.1 / std::sqrt(3.0), 1e-12); // as reported
+    }
+    // Three equal seeds at 4%: no scatter; their combined 2.31% times 1.5 is 3.46%, planned on:
+    // 3 (3.46/3)^2 = 4 runs.
+    std::vector<ResultRecord> equal;
+    for (int k = 0; k < 3; ++k)
+        equal.push_back(run(0.63, 1e-4, 0.04, k + 1));
+    TopUpOptions o;
+    o.safety = 1.5;
+    const TopUpPlan plan = planTopUp(equal, {}, o);
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_FALSE(plan.points[0].planned_on_scatter);
+    EXPECT_EQ(plan.points[0].runs_needed, 4);
+    // Two seeds: c4(2) = sqrt(2/pi) = 0.798. Sigma 0.95 and 1.05 e-3 at 1%: scatter 5% over
+    // 0.798 = 6.27%, so ceil(2 (6.27/3)^2) = 9.
+    std::vector<ResultRecord> two = {run(0.64, 1e-5, 0.01, 1), run(0.64, 1e-5, 0.01, 2)};
+    two[0].sigma = {0.95e-3, 0.0095e-3};
+    two[1].sigma = {1.05e-3, 0.0105e-3};
+    EXPECT_EQ(planTopUp(two, {}, {}).points.at(0).runs_needed, 9);
+}
+
 TEST(TopUpPlan, SeedsOfEveryTaskAtThePointAreTakenButOnlyItsOwnModelCounts) {
     // Seed 2 is done in another campaign (not among the records, as with --campaign), seed 3 is
     // a constant-pressure task and seed 4 a Hertz task at the same nu and Gamma: only seed 2 is
