@@ -200,8 +200,9 @@ void addTopUpCommand(CLI::App& app) {
     cmd->add_option("--target", a->plan.target, "Relative error of Sigma and Pi to reach")
         ->capture_default_str();
     cmd->add_option("--safety", a->plan.safety,
-                    "Multiply the errors by this before counting runs (>= 1; single-run errors "
-                    "measured 1.1-1.4x small)")
+                    "Multiply the runs' own errors by this before counting runs (>= 1; "
+                    "single-run errors measured 1.1-1.4x small); a scatter of seeds is divided "
+                    "by c4(n) instead, and the larger counts")
         ->capture_default_str();
     cmd->add_option("--max-new", a->plan.max_new_runs, "New runs per state point at most")
         ->capture_default_str();
