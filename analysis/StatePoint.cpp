@@ -65,19 +65,10 @@ ValueError DirectPoint::inertial() const {
 namespace {
 
 ValueError combine(const std::vector<ValueError>& runs) {
-    const double n = static_cast<double>(runs.size());
-    double mean = 0.0, err2 = 0.0;
-    for (const ValueError& r : runs)
-        mean += r.value / n, err2 += r.error * r.error;
-    double error = std::sqrt(err2) / n; // NaN if any run lacks an error
-    if (runs.size() >= 2) {
-        double ss = 0.0;
-        for (const ValueError& r : runs)
-            ss += (r.value - mean) * (r.value - mean);
-        const double scatter = std::sqrt(ss / (n - 1.0) / n);
-        error = std::isnan(error) ? scatter : std::max(error, scatter);
-    }
-    return {mean, error};
+    const MeanOfRuns m = meanOfRuns(runs);
+    double error = m.propagated; // NaN if any run lacks an error
+    if (runs.size() >= 2) error = std::isnan(error) ? m.scatter : std::max(error, m.scatter);
+    return {m.mean, error};
 }
 
 // The correlation of the propagated errors of the mean over runs (see StatePoint).
@@ -165,6 +156,22 @@ std::vector<ModelTable> buildModelTables(const std::vector<ResultRecord>& record
         tables.push_back(std::move(t));
     }
     return tables;
+}
+
+MeanOfRuns meanOfRuns(const std::vector<ValueError>& runs) {
+    const double n = static_cast<double>(runs.size());
+    MeanOfRuns m;
+    double err2 = 0.0;
+    for (const ValueError& r : runs)
+        m.mean += r.value / n, err2 += r.error * r.error;
+    m.propagated = std::sqrt(err2) / n;
+    if (runs.size() >= 2) {
+        double ss = 0.0;
+        for (const ValueError& r : runs)
+            ss += (r.value - m.mean) * (r.value - m.mean);
+        m.scatter = std::sqrt(ss / (n - 1.0) / n);
+    }
+    return m;
 }
 
 } // namespace jamsweep::analysis

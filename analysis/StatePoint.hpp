@@ -68,4 +68,14 @@ std::vector<ModelTable> buildModelTables(const std::vector<ResultRecord>& record
 
 bool sameGridValue(double a, double b);
 
+// The mean of a point's runs and the two estimates of its error: `propagated`, sqrt(sum e_i^2) / n
+// from the runs' own errors (NaN if any lacks one), and `scatter`, the standard error from their
+// spread, s / sqrt(n) (NaN for one run). A StatePoint takes the larger; `topup` weighs them apart.
+struct MeanOfRuns {
+    double mean = 0.0;
+    double propagated = std::numeric_limits<double>::quiet_NaN();
+    double scatter = std::numeric_limits<double>::quiet_NaN();
+};
+MeanOfRuns meanOfRuns(const std::vector<ValueError>& runs);
+
 } // namespace jamsweep::analysis

@@ -63,18 +63,11 @@ struct PlannedError {
     bool from_scatter = false;
 };
 PlannedError plannedError(const std::vector<ValueError>& runs, double safety) {
-    const double n = static_cast<double>(runs.size());
-    double mean = 0.0, err2 = 0.0;
-    for (const ValueError& r : runs)
-        mean += r.value / n, err2 += r.error * r.error;
+    const MeanOfRuns m = meanOfRuns(runs);
     PlannedError p;
-    p.rel = std::abs(std::sqrt(err2) / n / mean) * safety;
+    p.rel = std::abs(m.propagated / m.mean) * safety;
     if (runs.size() >= 2) {
-        double ss = 0.0;
-        for (const ValueError& r : runs)
-            ss += (r.value - mean) * (r.value - mean);
-        const double scatter =
-            std::abs(std::sqrt(ss / (n - 1.0) / n) / mean) / c4(static_cast<int>(runs.size()));
+        const double scatter = std::abs(m.scatter / m.mean) / c4(static_cast<int>(runs.size()));
         if (!(p.rel >= scatter)) p = {scatter, true};
     }
     return p;
