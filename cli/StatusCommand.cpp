@@ -314,22 +314,16 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
 // unseen until the next run). Nothing when the file is the text run.
 void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
     const std::vector<TaskSpec> specs = campaignTaskSpecs(c); // validates the grid, too
-    auto costOf = [](const std::vector<const TaskSpec*>& v) {
-        double cost = 0.0;
-        for (const TaskSpec* t : v)
-            cost += t->cost;
-        return cost;
-    };
-    std::vector<const TaskSpec*> all;
+    double all = 0.0;
     for (const TaskSpec& t : specs)
-        all.push_back(&t);
+        all += t.cost;
     std::error_code ec;
     const std::string db_option =
         db == defaultDatabasePath(c) ? std::string() : " --db " + db.string();
     if (!std::filesystem::exists(db, ec)) {
         std::printf("%s: not run yet (no %s): %zu tasks, %s particle-steps; `jamsweep run %s%s` "
                     "starts it\n",
-                    c.path.c_str(), db.c_str(), specs.size(), particleSteps(costOf(all)).c_str(),
+                    c.path.c_str(), db.c_str(), specs.size(), particleSteps(all).c_str(),
                     c.path.c_str(), db_option.c_str());
         return;
     }
@@ -344,21 +338,24 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
         // linked by the run: it costs nothing.
         auto done = store.database().prepare("SELECT 1 FROM tasks WHERE key = ? AND status = "
                                              "'done'");
-        std::vector<const TaskSpec*> added, to_run;
+        std::size_t added = 0, linked = 0;
+        double to_run = 0.0;
         std::set<std::string> keys;
         for (const TaskSpec& t : specs) {
             keys.insert(t.key);
             if (have.count(t.key)) continue;
-            added.push_back(&t);
+            ++added;
             done.reset();
             done.bind(1, t.key);
-            if (!done.step()) to_run.push_back(&t);
+            if (done.step())
+                ++linked;
+            else
+                to_run += t.cost;
         }
         std::size_t dropped = 0;
         for (const std::string& k : have)
             dropped += keys.count(k) ? 0 : 1;
-        const std::size_t linked = added.size() - to_run.size();
-        if (added.empty() && dropped == 0)
+        if (added == 0 && dropped == 0)
             std::printf("%s differs from the text campaign %s was run with, with the same tasks "
                         "(the next run stores the new text)\n",
                         c.path.c_str(), c.name.c_str());
@@ -366,8 +363,8 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
             std::printf("%s differs from the text campaign %s was run with: `jamsweep run` adds "
                         "%zu task%s (%s particle-steps, not counted above%s) and drops %zu from "
                         "the campaign (their results kept)\n",
-                        c.path.c_str(), c.name.c_str(), added.size(), added.size() == 1 ? "" : "s",
-                        particleSteps(costOf(to_run)).c_str(),
+                        c.path.c_str(), c.name.c_str(), added, added == 1 ? "" : "s",
+                        particleSteps(to_run).c_str(),
                         linked == 0 ? ""
                                     : ("; " + std::to_string(linked) +
                                        " of them done already under another campaign")
@@ -378,7 +375,7 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
     std::printf("%s: campaign %s is not in %s yet: %zu tasks, %s particle-steps; `jamsweep run "
                 "%s%s` adds it\n",
                 c.path.c_str(), c.name.c_str(), db.c_str(), specs.size(),
-                particleSteps(costOf(all)).c_str(), c.path.c_str(), db_option.c_str());
+                particleSteps(all).c_str(), c.path.c_str(), db_option.c_str());
 }
 
 } // namespace

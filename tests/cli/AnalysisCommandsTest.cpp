@@ -169,6 +169,13 @@ TEST(FitCommand, AWindowPastedBackFromItsSixDigitsIsTheSameWindow) {
     EXPECT_NEAR(jsonNumber(printed.out, "gamma_min"), std::pow(10.0, -4.5), 1e-15) << printed.out;
     for (const char* key : {"nu_c_err", "alpha_err", "beta_err", "phi_err"})
         EXPECT_EQ(jsonNumber(printed.out, key), jsonNumber(exact.out, key)) << key;
+    // An upper end a little below its Gamma (10^-2.5 cut to 0.00316227, 2.4e-6 under it) keeps
+    // it as well: the tolerance holds at both ends.
+    const Outcome cut =
+        runJamsweep("fit --json " + db + " --gamma-min 3.16228e-05 --gamma-max 0.00316227");
+    ASSERT_EQ(cut.exit_code, 0) << cut.out;
+    for (const char* key : {"nu_c_err", "alpha_err", "beta_err", "phi_err"})
+        EXPECT_EQ(jsonNumber(cut.out, key), jsonNumber(exact.out, key)) << key;
     // The four-Gamma window that dropping 10^-2.5 would give has other errors.
     const Outcome four =
         runJamsweep("fit --json " + db + " --gamma-min 3.16228e-05 --gamma-max 0.002");
