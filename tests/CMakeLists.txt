@@ -62,11 +62,15 @@ gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE
 
 # The MPI backend under Open MPI's mpirun on this machine (a coordinator and two workers).
 if(JAMSWEEP_HAVE_MPI)
+    # Rank 0 and a worker with a stop at the worst moment (a program, as the farm needs MPI).
+    add_executable(farm_stop_probe sweep/FarmStopProbe.cpp)
+    target_link_libraries(farm_stop_probe PRIVATE jamsweep_sweep_mpi)
     add_executable(sweep_mpi_tests sweep/MpiFarmTest.cpp)
     target_link_libraries(sweep_mpi_tests PRIVATE jamsweep_sweep GTest::gtest_main)
     target_compile_definitions(sweep_mpi_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>"
-        JAMSWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-    add_dependencies(sweep_mpi_tests jamsweep)
+        JAMSWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+        JAMSWEEP_STOP_PROBE="$<TARGET_FILE:farm_stop_probe>")
+    add_dependencies(sweep_mpi_tests jamsweep farm_stop_probe)
     gtest_discover_tests(sweep_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
 
@@ -135,6 +139,7 @@ endforeach()
 target_compile_options(jamsweep_test_cleanup PRIVATE $<$<CONFIG:Release>:-O1>)
 if(JAMSWEEP_HAVE_MPI)
     target_compile_options(sweep_mpi_tests PRIVATE $<$<CONFIG:Release>:-O1>)
+    target_compile_options(farm_stop_probe PRIVATE $<$<CONFIG:Release>:-O1>)
 endif()
 foreach(t engine_tests cli_tests sweep_campaign_tests store_runfile_tests store_tests sweep_tests
           analysis_tests cli_analysis_tests)

@@ -162,6 +162,38 @@ std::vector<std::string> twoCampaigns(const fs::path& dir, const std::string& se
     return args;
 }
 
+// Three short tasks for one one-slot worker: the stop that comes at the worst moment.
+const char* kStopRace = R"toml(
+[campaign]
+name = "mpi-stop"
+[model]
+n = 256
+[run]
+equilibrate_strain = 0.2
+production_strain = 0.5
+seeds = [1, 2, 3]
+[grid]
+nu = [0.62]
+gamma = [5e-2]
+)toml";
+
+// tests/sweep/FarmStopProbe.cpp under mpirun with 2 ranks; its stdout in dir/probe.txt.
+int runStopProbe(const fs::path& dir, const char* mode) {
+    const pid_t job =
+        test::spawnProcess({JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "2",
+                            JAMSWEEP_STOP_PROBE, dir.string(), mode},
+                           dir / "probe.txt");
+    return waitExit(job);
+}
+
+std::size_t runFiles(const fs::path& runs) {
+    std::size_t n = 0;
+    if (fs::exists(runs))
+        for (const auto& e : fs::directory_iterator(runs))
+            n += e.path().extension() == ".h5" ? 1 : 0;
+    return n;
+}
+
 } // namespace
 
 TEST(MpiFarm, MatchesTheRunWithoutMpiBitForBit) {
@@ -364,4 +396,31 @@ TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesItsTasksBackToTheirOwn) {
     test::expectBitwiseEqual(test::taskResults(a), test::taskResults(plain / "mpi-faults.sqlite"),
                              8);
     test::expectBitwiseEqual(test::taskResults(b), test::taskResults(plain / "faults-b.sqlite"), 8);
+}
+
+// A stop that comes while rank 0 handles an outcome (after its pass's first look at the flag)
+// hands out nothing more: the freed slot stays empty, and the tasks not started stay untouched.
+TEST(MpiFarm, NoTaskIsHandedOutAfterTheCoordinatorsStop) {
+    const fs::path dir = makeCampaign("stop-coordinator", kStopRace);
+    ASSERT_EQ(runStopProbe(dir, "coordinator"), 0) << slurp(dir / "probe.txt");
+    const std::string out = slurp(dir / "probe.txt");
+    EXPECT_NE(out.find("done 1 interrupted 0"), std::string::npos) << out;
+    const fs::path db = dir / "probe.sqlite";
+    EXPECT_EQ(count(db, "status = 'done' AND attempts = 1"), 1) << out;
+    EXPECT_EQ(count(db, "status = 'pending' AND attempts = 0 AND started_at IS NULL"), 2) << out;
+    EXPECT_EQ(runFiles(dir / "probe.runs"), 1u) << out;
+}
+
+// A worker whose own stop came before it read an assignment gives the task back untouched (no
+// run file, nothing run), and rank 0 gives it nothing more.
+TEST(MpiFarm, AWorkerStoppedBeforeItReadsAnAssignmentGivesTheTaskBackUntouched) {
+    const fs::path dir = makeCampaign("stop-worker", kStopRace);
+    ASSERT_EQ(runStopProbe(dir, "worker"), 0) << slurp(dir / "probe.txt");
+    const std::string out = slurp(dir / "probe.txt");
+    EXPECT_NE(out.find("ran 0"), std::string::npos) << out;
+    EXPECT_NE(out.find("done 0 interrupted 1"), std::string::npos) << out;
+    const fs::path db = dir / "probe.sqlite";
+    EXPECT_EQ(count(db, "status = 'pending'"), 3) << out;
+    EXPECT_EQ(count(db, "attempts = 1"), 1) << out;
+    EXPECT_EQ(runFiles(dir / "probe.runs"), 0u) << out;
 }
