@@ -42,17 +42,18 @@ bool inSelection(const SimulationConfig& config, const RerunSelection& selection
 }
 
 void validateSelection(const RerunSelection& selection) {
-    const auto check = [](const char* name, const std::optional<double>& v, double most) {
+    const auto check = [](const char* name, const std::optional<double>& v, double most,
+                          const char* wanted) {
         if (!v || (std::isfinite(*v) && *v > 0.0 && *v <= most)) return;
         char text[160];
-        std::snprintf(text, sizeof text, "%s %g: must be a number in (0, %g]", name, *v, most);
+        std::snprintf(text, sizeof text, "%s %g: must be %s", name, *v, wanted);
         throwInvalid(text);
     };
     const double huge = std::numeric_limits<double>::max();
-    check("gamma_min", selection.gamma_min, huge);
-    check("gamma_max", selection.gamma_max, huge);
-    check("nu_min", selection.nu_min, 1.0);
-    check("nu_max", selection.nu_max, 1.0);
+    check("gamma_min", selection.gamma_min, huge, "a positive number");
+    check("gamma_max", selection.gamma_max, huge, "a positive number");
+    check("nu_min", selection.nu_min, 1.0, "a volume fraction in (0, 1]");
+    check("nu_max", selection.nu_max, 1.0, "a volume fraction in (0, 1]");
     const auto refuseEmpty = [](const char* name, const std::optional<double>& lo,
                                 const std::optional<double>& hi) {
         if (!lo || !hi || *lo <= *hi) return;

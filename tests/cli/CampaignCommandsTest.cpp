@@ -976,6 +976,12 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
         EXPECT_EQ(empty.exit_code, 2) << option << ": " << empty.out;
         EXPECT_EQ(lines(empty.out), 1) << empty.out;
     }
+    EXPECT_NE(sh("fill-correlations " + db + " --rerun --gamma-max -1")
+                  .out.find("gamma_max -1: must be a positive number"),
+              std::string::npos);
+    EXPECT_NE(sh("fill-correlations " + db + " --rerun --nu-max 64")
+                  .out.find("nu_max 64: must be a volume fraction in (0, 1]"),
+              std::string::npos);
     const Outcome empty = sh("fill-correlations --rerun --nu-min 0.65 --nu-max 0.6 " + db);
     EXPECT_NE(empty.out.find("nu_min 0.65 is above nu_max 0.6: the range is empty"),
               std::string::npos)
