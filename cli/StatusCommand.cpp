@@ -63,6 +63,7 @@ std::map<std::string, LawRate> sumRates(std::vector<FinishedTaskTime> all) {
 struct RateMachine {
     std::string machine;
     const char* label = "this machine";
+    int threads = 0; // of the process running them now; 0 when none is
 };
 
 RateMachine rateMachine(std::vector<ResultStore>& stores) {
@@ -76,7 +77,8 @@ RateMachine rateMachine(std::vector<ResultStore>& stores) {
             if (p.ended_at || !p.machine || p.machine->empty() || !beat || !now ||
                 *now - *beat > 300 || p.command.find("--mpi") != std::string::npos)
                 continue;
-            if (p.last_seen_at > seen) seen = p.last_seen_at, r.machine = *p.machine;
+            if (p.last_seen_at > seen)
+                seen = p.last_seen_at, r.machine = *p.machine, r.threads = p.threads;
         }
     }
     if (!r.machine.empty()) {
@@ -113,20 +115,26 @@ std::map<std::string, LawRate> lawRates(std::vector<ResultStore>& stores,
 // Seconds to run `remaining_cost` on `cores`: at its law's CPU-time rate, else (marked `wall`)
 // at the wall-time rate of the finished tasks of its law in the databases given, too long if
 // they shared their cores. The CPU rate reads the tasks table (a task in no campaign any more
-// counts); the wall rate the campaigns' rows (a task two campaigns share counts twice).
+// counts); the wall rate the campaigns' rows (a task two campaigns share counts twice). A task
+// runs on one core, so the largest task left (`largest_cost`) takes its own time however many
+// cores there are: the ETA is the longer of the two, and `lone` is that task's time alone.
 struct Eta {
     std::optional<double> seconds;
     bool wall = false;
+    double shared = 0.0, lone = 0.0; // the work over all the cores; the largest task alone
 };
 
-Eta eta(const CampaignStatus& s, const std::map<std::string, LawRate>& cpu_rates,
+Eta eta(const CampaignStatus& s, double largest_cost,
+        const std::map<std::string, LawRate>& cpu_rates,
         const std::map<std::string, LawRate>& wall_rates, int cores) {
     if (s.remaining_cost <= 0) return {0.0, false};
     for (const auto* rates : {&cpu_rates, &wall_rates}) {
         const auto it = rates->find(s.law);
-        if (it != rates->end() && it->second.seconds > 0 && it->second.cost > 0)
-            return {s.remaining_cost / (it->second.cost / it->second.seconds) / cores,
-                    rates == &wall_rates};
+        if (it != rates->end() && it->second.seconds > 0 && it->second.cost > 0) {
+            const double rate = it->second.cost / it->second.seconds;
+            const double shared = s.remaining_cost / rate / cores, lone = largest_cost / rate;
+            return {std::max(shared, lone), rates == &wall_rates, shared, lone};
+        }
     }
     return {};
 }
@@ -172,27 +180,37 @@ std::pair<std::int64_t, double> retriable(ResultStore& store, const StoredCampai
 }
 
 // The particle-steps that the checkpoints of a campaign's unfinished tasks already hold, which a
-// resumed run does not redo, and the tasks that have one. A run file that cannot be read, or that
-// belongs to another task, counts as no progress.
-std::pair<std::vector<std::int64_t>, double> checkpointed(ResultStore& store,
-                                                          const StoredCampaign& c) {
-    std::vector<std::int64_t> tasks;
-    double steps = 0.0;
+// resumed run does not redo, the tasks that have one, and the particle-steps left of the largest
+// unfinished task. A run file that cannot be read, or that belongs to another task, counts as no
+// progress.
+struct OpenWork {
+    std::vector<std::int64_t> checkpointed;
+    double checkpointed_steps = 0.0;
+    double largest_left = 0.0;
+};
+
+OpenWork openWork(ResultStore& store, const StoredCampaign& c) {
+    OpenWork w;
     for (const TaskRow& t : store.campaignTasks(c.id)) {
         if (t.status != TaskStatus::Pending && t.status != TaskStatus::Running) continue;
+        double held = 0.0;
         const std::filesystem::path path = store.runsDirectory() / t.spec.run_file;
         std::error_code ec;
-        if (!std::filesystem::is_regular_file(path, ec)) continue;
-        try {
-            const RunFileProgress p = RunFile::readProgress(path);
-            if (p.task_key != t.spec.key || !p.checkpoint_step || *p.checkpoint_step == 0) continue;
-            tasks.push_back(t.id);
-            steps += std::min(t.spec.cost, static_cast<double>(t.spec.config.n) *
-                                               static_cast<double>(*p.checkpoint_step));
-        } catch (const Error&) {
+        if (std::filesystem::is_regular_file(path, ec)) {
+            try {
+                const RunFileProgress p = RunFile::readProgress(path);
+                if (p.task_key == t.spec.key && p.checkpoint_step && *p.checkpoint_step > 0) {
+                    w.checkpointed.push_back(t.id);
+                    held = std::min(t.spec.cost, static_cast<double>(t.spec.config.n) *
+                                                     static_cast<double>(*p.checkpoint_step));
+                }
+            } catch (const Error&) {
+            }
         }
+        w.checkpointed_steps += held;
+        w.largest_left = std::max(w.largest_left, t.spec.cost - held);
     }
-    return {tasks, steps};
+    return w;
 }
 
 // The two columns that name a task's state point, its name and its value: nu, or for a
@@ -389,7 +407,9 @@ void addStatusCommand(CLI::App& app) {
     cmd->add_option("targets", *targets,
                     "Campaign files (.toml) or databases; more than one campaign gets a total row");
     cmd->add_option("--db", *db, "Results database of the campaign files given");
-    cmd->add_option("--threads", *threads, "Cores the ETA assumes (default: all of this machine)")
+    cmd->add_option("--threads", *threads,
+                    "Cores the ETA assumes (default: the --threads of the process running the "
+                    "campaigns now, else all of this machine's)")
         ->check(positiveInteger());
     cmd->callback([targets, db, threads]() {
         // --db is the database of the campaign files given (as for query); databases named
@@ -420,8 +440,6 @@ void addStatusCommand(CLI::App& app) {
         if (paths.empty() && files.empty())
             paths.push_back(resolveDatabase("", "")); // throws: names what to give
         paths = distinctDatabases(paths);
-        const int cores =
-            *threads > 0 ? *threads : std::max(1u, std::thread::hardware_concurrency());
         // Open them all first, so a bad one is refused before anything is printed.
         std::vector<ResultStore> stores;
         for (const std::filesystem::path& path : paths)
@@ -435,11 +453,20 @@ void addStatusCommand(CLI::App& app) {
                     "failed", "left (p-steps)", "ETA");
         const RateMachine where = rateMachine(stores);
         const std::string& machine = where.machine;
+        // The cores the ETA assumes: --threads, else those of the process running the campaigns
+        // now (its --threads), else all of this machine's.
+        const int cores = *threads > 0        ? *threads
+                          : where.threads > 0 ? where.threads
+                                              : std::max(1u, std::thread::hardware_concurrency());
+        const char* cores_from = *threads > 0        ? "--threads"
+                                 : where.threads > 0 ? "the threads of the process running them"
+                                                     : "this machine's";
         const std::map<std::string, LawRate> rates = lawRates(stores, machine);
         // Every campaign first (the fallback rate pools the finished tasks of each law).
         struct Row {
             CampaignStatus s;
             std::int64_t retry = 0;
+            double largest_left = 0.0; // particle-steps of its largest unfinished task
         };
         std::vector<Row> all_rows;
         std::map<std::string, LawRate> wall_rates;
@@ -449,19 +476,22 @@ void addStatusCommand(CLI::App& app) {
             const std::vector<StoredCampaign> stored = store.campaigns();
             for (CampaignStatus s : store.status()) {
                 std::int64_t retry = 0;
+                double largest_left = 0.0;
                 for (const StoredCampaign& c : stored)
                     if (c.name == s.name) {
                         const auto [count, cost] = retriable(store, c);
                         s.remaining_cost += cost;
                         retry = count;
-                        const auto [with_checkpoint, done_steps] = checkpointed(store, c);
-                        s.remaining_cost = std::max(0.0, s.remaining_cost - done_steps);
-                        for (std::int64_t id : with_checkpoint)
+                        const OpenWork open = openWork(store, c);
+                        s.remaining_cost =
+                            std::max(0.0, s.remaining_cost - open.checkpointed_steps);
+                        largest_left = open.largest_left;
+                        for (std::int64_t id : open.checkpointed)
                             partial.insert({store.path().string(), id});
                     }
                 LawRate& w = wall_rates[s.law];
                 w.cost += s.done_cost, w.seconds += s.done_wall_s, w.tasks += s.done;
-                all_rows.push_back({s, retry});
+                all_rows.push_back({s, retry, largest_left});
             }
         }
         CampaignStatus total;
@@ -469,14 +499,19 @@ void addStatusCommand(CLI::App& app) {
         std::int64_t total_retry = 0;
         const std::size_t rows = all_rows.size();
         bool any_wall = false;
-        for (const auto& [s, retry] : all_rows) {
-            const Eta e = eta(s, rates, wall_rates, cores);
+        double longest_lone = 0.0; // the longest single task left, on its own core
+        double shared = 0.0;       // every campaign's work one after another on all the cores
+        for (const auto& [s, retry, largest_left] : all_rows) {
+            const Eta e = eta(s, largest_left, rates, wall_rates, cores);
             printRow(s.name, s, e, retry);
-            // The total: every campaign's work one after another on the same cores.
-            if (total_eta.seconds && e.seconds)
-                *total_eta.seconds += *e.seconds;
-            else
+            // The total: the campaigns' work shares the cores (one process runs them together),
+            // but no sooner than the longest task left alone.
+            if (total_eta.seconds && e.seconds) {
+                shared += e.shared, longest_lone = std::max(longest_lone, e.lone);
+                total_eta.seconds = std::max(shared, longest_lone);
+            } else {
                 total_eta.seconds.reset();
+            }
             const bool open = s.pending + s.running + retry > 0;
             total_eta.wall = total_eta.wall || (e.wall && open);
             any_wall = any_wall || (e.wall && open);
@@ -503,14 +538,14 @@ void addStatusCommand(CLI::App& app) {
                              : ", counted whole (none has a checkpoint)";
         std::printf(
             "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
-            "core%s at the particle-steps per CPU-second of the last %d finished tasks of each "
-            "law, on %s (%s) once it has run %d whole%s%s)\n",
+            "core%s (%s), one task a core, at the particle-steps per CPU-second of the last %d "
+            "finished tasks of each law, on %s (%s) once it has run %d whole%s%s)\n",
             total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
                                " failed ones the next run retries (attempts below max_attempts)")
                                   .c_str()
                             : "",
-            from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", kRateTasks, where.label,
-            machine.empty() ? "unknown" : machine.c_str(), kRateTasksHere,
+            from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", cores_from, kRateTasks,
+            where.label, machine.empty() ? "unknown" : machine.c_str(), kRateTasksHere,
             measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
                                "on, and kept over a killed process from build 40c5ffa on)"
                              : (": " + measured).c_str(),

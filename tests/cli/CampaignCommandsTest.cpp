@@ -16,6 +16,7 @@
 #include "store/RunFile.hpp"
 #include "store/UtcTime.hpp"
 #include "sweep/CorrelationRerun.hpp"
+#include "sweep/Progress.hpp"
 
 namespace fs = std::filesystem;
 
@@ -573,8 +574,9 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
                   "linear %.3g (20 tasks, on any machine: 0 ran whole on this one)", left / 7200.0);
     EXPECT_NE(o.out.find(rate), std::string::npos) << o.out;
     EXPECT_EQ(o.out.find("wall-time rate"), std::string::npos) << o.out;
+    // One task runs on one core, however many there are.
     EXPECT_TRUE(std::regex_search(sh("status " + db + " --threads 2").out,
-                                  std::regex(left_re + " +1h00m\n")));
+                                  std::regex(left_re + " +2h00m\n")));
 
     // Two copies run whole, twice as fast, under a process of this machine (the one the run
     // recorded: the tests run where they ran it) that was killed at 12:00, one of them finishing
@@ -649,6 +651,64 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
     EXPECT_NE(w.out.find("* at the wall-time rate of the finished tasks of the law"),
               std::string::npos)
         << w.out;
+}
+
+// A task runs on one core: the ETA is no shorter than the largest task left on its own, also in
+// the total of several campaigns (which share the cores). Without --threads the cores are those
+// of the process running the campaigns now.
+TEST(StatusCommand, NoTaskSpreadsOverTwoCoresAndTheCoresAreThoseOfTheRunningProcess) {
+    const fs::path d = freshDir("status-cores");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "a.sqlite");
+    double cost1 = 0, sum = 0, largest = 0;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "a.sqlite");
+        jamsweep::sql::Database& sq = store.database();
+        sq.exec(std::string("UPDATE tasks SET status = 'pending';") + kTwentyNewerCopiesOfTask1);
+        auto st = sq.prepare("SELECT id, cost FROM tasks WHERE status = 'pending'");
+        while (st.step()) {
+            if (st.getInt(0) == 1) cost1 = st.getDouble(1);
+            sum += st.getDouble(1), largest = std::max(largest, st.getDouble(1));
+        }
+    }
+    ASSERT_GT(cost1, 0);
+    ASSERT_LT(sum / 8, largest) << "the four tasks' costs differ (two shear rates)";
+    fs::copy_file(d / "a.sqlite", d / "b.sqlite");
+    // The rate: task 1's cost in 7200 CPU-s.
+    const auto hours = [&](double cost) { return jamsweep::formatDuration(cost / cost1 * 7200); };
+    const std::string a = (d / "a.sqlite").string(), b = (d / "b.sqlite").string();
+    const std::string left = particleStepsPattern(sum), both = particleStepsPattern(2 * sum);
+    const auto row = [](const std::string& name, const std::string& left, const std::string& eta) {
+        return std::regex(name + " +[48] +0 +0 +0 +" + left + " +" + eta + "\n");
+    };
+    const Outcome one = sh("status " + a + " --threads 1");
+    EXPECT_TRUE(std::regex_search(one.out, row("small", left, hours(sum)))) << one.out;
+    const Outcome two = sh("status " + a + " --threads 2");
+    EXPECT_TRUE(std::regex_search(two.out, row("small", left, hours(std::max(sum / 2, largest)))))
+        << two.out;
+    EXPECT_NE(two.out.find("on 2 cores (--threads), one task a core"), std::string::npos)
+        << two.out;
+    // Eight cores: the largest task alone, in each row and in the total of both (not their sum).
+    const Outcome eight = sh("status " + a + " " + b + " --threads 8");
+    EXPECT_TRUE(std::regex_search(eight.out, row("small", left, hours(largest)))) << eight.out;
+    EXPECT_TRUE(std::regex_search(eight.out, row("total", both, hours(largest)))) << eight.out;
+    // Two cores for both: their work shares the cores.
+    const Outcome shared = sh("status " + a + " " + b + " --threads 2");
+    EXPECT_TRUE(std::regex_search(shared.out, row("total", both, hours(sum)))) << shared.out;
+
+    // A process running them now with --threads 3 (its heartbeat a minute old): 3 cores.
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "a.sqlite");
+        store.database().exec(
+            "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
+            "last_seen_at, machine) VALUES ('h', 3, 'v', 3, 'run', '2026-09-01T00:00:00Z', '" +
+            jamsweep::utcNow() + "', 'Fast CPU, 8 CPUs')");
+    }
+    const Outcome three = sh("status " + a);
+    EXPECT_TRUE(std::regex_search(three.out, row("small", left, hours(std::max(sum / 3, largest)))))
+        << three.out;
+    EXPECT_NE(three.out.find("on 3 cores (the threads of the process running them)"),
+              std::string::npos)
+        << three.out;
 }
 
 TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
