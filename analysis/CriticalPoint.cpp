@@ -29,15 +29,13 @@ std::vector<FlowCurveShape> shapes(const ModelTable& t, double lo, double hi,
                                    ValueError StatePoint::*field, WindowGaps& gaps) {
     std::vector<double> window;
     for (double g : t.gammas())
-        if (g >= lo * (1 - kWindowTolerance) && g <= hi * (1 + kWindowTolerance))
-            window.push_back(g);
+        if (inWindow(g, lo, hi)) window.push_back(g);
     std::vector<FlowCurveShape> out;
     for (double nu : t.nus()) {
         std::vector<double> x, y, sy, have;
         for (const StatePoint& p : t.atNu(nu)) {
             const ValueError v = p.*field;
-            if (p.gamma < lo * (1 - kWindowTolerance) || p.gamma > hi * (1 + kWindowTolerance))
-                continue;
+            if (!inWindow(p.gamma, lo, hi)) continue;
             if (!(v.value > 0.0) || !(std::isfinite(v.error) && v.error > 0.0))
                 continue; // no log, or no usable error bar
             x.push_back(std::log(p.gamma));

@@ -13,12 +13,9 @@
 #include <vector>
 
 #include "analysis/StatePoint.hpp"
+#include "analysis/WindowTolerance.hpp"
 
 namespace jamsweep::analysis {
-
-// The window's ends hold within this relative tolerance, so that a Gamma printed to 6 digits (as
-// fit prints its window: 10^-4.5 is 3.16228e-05 there) selects the Gamma measured.
-inline constexpr double kWindowTolerance = 1e-5;
 
 struct CriticalPointOptions {
     // Lower end of the low-Gamma window; empty means the smallest Gamma measured. A larger one

@@ -7,6 +7,7 @@
 
 #include "analysis/MonotoneInterpolant.hpp"
 #include "analysis/WeightedFit.hpp"
+#include "analysis/WindowTolerance.hpp"
 
 namespace jamsweep::analysis {
 
@@ -188,7 +189,7 @@ FrictionFit fitFriction(const std::vector<InversionPoint>& points, double pi_tar
     std::vector<double> x, y, sy;
     for (const InversionPoint& p : points) {
         if (p.status != InversionStatus::Ok || p.pi_target != pi_target) continue;
-        if (p.inertial < i_min || p.inertial > i_max) continue;
+        if (!inWindow(p.inertial, i_min, i_max)) continue;
         x.push_back(std::log(p.inertial));
         y.push_back(std::log(p.friction));
         sy.push_back(p.friction_err / p.friction);

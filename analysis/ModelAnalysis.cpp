@@ -63,7 +63,7 @@ std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& records,
         const std::vector<double> gammas = a.table.gammas();
         for (double lo : gammas) {
             const auto in_window = std::count_if(gammas.begin(), gammas.end(), [&](double g) {
-                return g >= lo * (1 - kWindowTolerance) && g <= 100.0 * lo * (1 + kWindowTolerance);
+                return inWindow(g, lo, 100.0 * lo);
             });
             if (in_window < 3) continue; // a sparse stretch; later windows may hold more
             CriticalPointOptions w = options.critical;

@@ -117,6 +117,27 @@ TEST(Inversion, PhiFittedOnTheInvertedCurve) {
     EXPECT_NE(none.problem.find("needs 3"), std::string::npos);
 }
 
+// An I = Gamma / sqrt(Pi) at the window's end up to its last digits (Gamma = 10^-2.5 as a grid
+// stores it, to 12 digits, and Pi = 10^-3 give 0.10000000000005) is in the window; one 0.1%
+// beyond it is not.
+TEST(Inversion, ThePhiWindowsEndsHoldAgainstRounding) {
+    std::vector<InversionPoint> pts;
+    for (double i : {1e-3 * (1 + 5e-13), 1e-2, 0.00316227766017 / std::sqrt(1e-3), 0.1 * 1.001}) {
+        InversionPoint p;
+        p.status = InversionStatus::Ok;
+        p.pi_target = 1e-3;
+        p.inertial = i;
+        p.friction = 0.3 * std::pow(i, 0.2);
+        p.friction_err = 0.01 * p.friction;
+        pts.push_back(p);
+    }
+    ASSERT_GT(pts[2].inertial, 0.1) << "the rounding this test is about";
+    const FrictionFit f = fitFriction(pts, 1e-3, 1e-3, 0.1);
+    ASSERT_TRUE(f.found) << f.problem;
+    EXPECT_EQ(f.points, 3);
+    EXPECT_NEAR(f.phi, 0.2, 1e-9);
+}
+
 TEST(Inversion, AFallFarFromTheTargetDoesNotStopTheInversion) {
     // Noise makes Pi fall between nu = 0.67 and 0.68 at Gamma = 1e-3; a target near nu = 0.63 still
     // inverts, on the rising run of points around it, and gets the same nu as without the fall.
