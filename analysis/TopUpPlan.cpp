@@ -88,8 +88,13 @@ int runsNeeded(int runs, double rel, bool missing_error, const TopUpOptions& o) 
 
 } // namespace
 
-TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<ListedTask>& tasks,
-                    const TopUpOptions& o) {
+TopUpPlan planTopUp(const std::vector<ResultRecord>& all_records,
+                    const std::vector<ListedTask>& tasks, const TopUpOptions& o) {
+    // One task in several campaigns or databases (a copy of one given with it) is one run.
+    std::vector<ResultRecord> records;
+    std::set<std::string> seen;
+    for (const ResultRecord& r : all_records)
+        if (r.task_hash.empty() || seen.insert(r.task_hash).second) records.push_back(r);
     if (!(o.target > 0.0 && o.target < 1.0))
         throwInvalid("target: a relative error in (0, 1) is needed, got " + number(o.target));
     if (!(o.safety >= 1.0 && std::isfinite(o.safety)))
@@ -150,7 +155,8 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<
             if (!q.constant_pressure && sameModel(q, table.model) && sameGridValue(q.nu, p.nu) &&
                 sameGridValue(q.gamma, p.gamma)) {
                 used.insert(static_cast<std::uint64_t>(q.seed));
-                t.queued += q.status == TaskStatus::Pending || q.status == TaskStatus::Running;
+                t.queued += q.in_campaign &&
+                            (q.status == TaskStatus::Pending || q.status == TaskStatus::Running);
             }
         const int add = std::clamp(t.runs_needed - t.runs - t.queued, 0, o.max_new_runs);
         for (std::uint64_t seed = 1; static_cast<int>(t.new_seeds.size()) < add; ++seed)

@@ -52,13 +52,14 @@ struct TopUpPlan {
 };
 
 // `tasks`: every task of the databases (listTasks), of every campaign and status; no seed any of
-// them has at a point is planned again there. A point is planned when the larger of its Sigma
-// and Pi relative errors, times the safety factor, is above the target, or when either has no
-// error. Failed tasks are not counted as runs to come (resume may retry them; planning again
-// after that sees them). Throws Error(InvalidInput) for options out of range, for no
-// constant-volume results, when more than one model matches (naming them), and when the points to
-// top up were run with different strains (the new runs must repeat the old protocol for their means
-// to combine).
+// them has at a point is planned again there, and the pending and running ones in a campaign
+// count as runs to come. A result in `records` twice (one task in two databases) is one run. A
+// point is planned when the larger of its Sigma and Pi relative errors, times the safety factor, is
+// above the target, or when either has no error. Failed tasks are not counted as runs to come
+// (resume may retry them; planning again after that sees them). Throws Error(InvalidInput) for
+// options out of range, for no constant-volume results, when more than one model matches (naming
+// them), and when the points to top up were run with different strains (the new runs must repeat
+// the old protocol for their means to combine).
 TopUpPlan planTopUp(const std::vector<ResultRecord>& records, const std::vector<ListedTask>& tasks,
                     const TopUpOptions& options);
 

@@ -25,8 +25,10 @@ std::vector<ListedTask> listTasks(const std::vector<std::filesystem::path>& data
         ResultStore store = ResultStore::openForReading(db);
         // A v1 database has no ensemble column: all its tasks are constant volume.
         const std::string ensemble = store.schemaVersion() >= 2 ? "ensemble" : "'constant-volume'";
-        auto st = store.database().prepare("SELECT hash, law, n, eta, dt, " + ensemble +
-                                           ", nu, gamma, seed, status FROM tasks ORDER BY id");
+        auto st = store.database().prepare(
+            "SELECT hash, law, n, eta, dt, " + ensemble +
+            ", nu, gamma, seed, status, EXISTS (SELECT 1 FROM campaign_tasks ct WHERE ct.task_id "
+            "= tasks.id) FROM tasks ORDER BY id");
         while (st.step()) {
             ListedTask t;
             t.hash = st.getText(0);
@@ -39,11 +41,17 @@ std::vector<ListedTask> listTasks(const std::vector<std::filesystem::path>& data
             t.gamma = st.getDouble(7);
             t.seed = st.getInt(8);
             t.status = parseStatus(st.getText(9));
+            t.in_campaign = st.getInt(10) != 0;
             const auto [it, inserted] = index_of.emplace(t.hash, out.size());
-            if (inserted)
+            if (inserted) {
                 out.push_back(std::move(t));
-            else if (rank(t.status) > rank(out[it->second].status))
-                out[it->second].status = t.status;
+                continue;
+            }
+            ListedTask& seen = out[it->second];
+            if (rank(t.status) > rank(seen.status))
+                seen.status = t.status, seen.in_campaign = t.in_campaign;
+            else if (t.status == seen.status)
+                seen.in_campaign = seen.in_campaign || t.in_campaign;
         }
     }
     return out;

@@ -19,10 +19,14 @@ struct ListedTask {
     double nu = 0.0, gamma = 0.0; // nu: the volume fraction asked for (constant volume)
     std::int64_t seed = 0;
     TaskStatus status = TaskStatus::Pending;
+    // Linked to a campaign: a pending task outside every campaign (one an edited campaign file
+    // dropped) is run by no `run` or `resume`.
+    bool in_campaign = true;
 };
 
-// The tasks of every campaign of the databases (each opened read-only and read once). A task
-// found in several is listed once, as done if any copy is done, else running if any copy runs.
+// Every task of the databases (each opened read-only and read once), in campaigns or not. A task
+// found in several is listed once, as done if any copy is done, else running if any copy runs,
+// and in a campaign if any copy of that status is.
 std::vector<ListedTask> listTasks(const std::vector<std::filesystem::path>& databases);
 
 } // namespace jamsweep

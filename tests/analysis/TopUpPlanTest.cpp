@@ -91,6 +91,24 @@ TEST(TopUpPlan, QueuedTasksCountAndNoSeedIsUsedTwice) {
     EXPECT_EQ(plan.cost, 0.0);
 }
 
+// A pending task that no campaign holds any more (an edited file dropped it) is run by nobody: it
+// is not a run to come (its seed stays taken). And a result read twice (a copy of a database
+// given with it) is one run, not two.
+TEST(TopUpPlan, TasksOutsideEveryCampaignAndCopiesOfAResultDoNotCount) {
+    ListedTask dropped = queued(0.63, 1e-4, 2, TaskStatus::Pending);
+    dropped.in_campaign = false;
+    TopUpPlan plan = planTopUp({run(0.63, 1e-4, 0.06, 1)}, {dropped}, {});
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].queued, 0);
+    EXPECT_EQ(plan.points[0].new_seeds, (std::vector<std::uint64_t>{3, 4, 5}));
+    const ResultRecord one = run(0.63, 1e-4, 0.06, 1);
+    ASSERT_FALSE(one.task_hash.empty());
+    plan = planTopUp({one, one}, {}, {});
+    ASSERT_EQ(plan.points.size(), 1u);
+    EXPECT_EQ(plan.points[0].runs, 1);
+    EXPECT_EQ(plan.points[0].new_seeds, (std::vector<std::uint64_t>{2, 3, 4}));
+}
+
 TEST(TopUpPlan, TheCapLimitsNewRunsAndSaysSo) {
     // 12% needs 16 runs; at most 3 new ones.
     TopUpOptions o;

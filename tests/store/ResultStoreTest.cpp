@@ -573,6 +573,17 @@ TEST(TaskListing, ReadsAVersion1DatabaseAndCountsATaskInTwoDatabasesOnce) {
     EXPECT_EQ(both[1].status, TaskStatus::Pending);
     EXPECT_EQ(listTasks({dir / "a.sqlite", dir / "a.sqlite"}).size(), 2u);
     EXPECT_EQ(listTasks({dir / "a.sqlite"})[0].status, TaskStatus::Pending);
+    EXPECT_TRUE(listTasks({dir / "a.sqlite"})[1].in_campaign);
+
+    // The second task dropped from a's campaign (as an edited file does): outside every campaign
+    // in a, in one in b.
+    {
+        ResultStore a = ResultStore::openForWriting(dir / "a.sqlite");
+        a.database().exec("DELETE FROM campaign_tasks WHERE task_id != " + std::to_string(first));
+    }
+    EXPECT_FALSE(listTasks({dir / "a.sqlite"})[1].in_campaign);
+    EXPECT_TRUE(listTasks({dir / "a.sqlite"})[0].in_campaign);
+    EXPECT_TRUE(listTasks({dir / "a.sqlite", dir / "b.sqlite"})[1].in_campaign);
 }
 
 namespace {
