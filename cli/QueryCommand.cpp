@@ -172,7 +172,15 @@ void addQueryCommand(CLI::App& app) {
         if (!opt->law.empty()) parseLaw(opt->law); // names the laws there are
         ResultStore store = ResultStore::openForReading(resolveDatabase(opt->target, opt->db));
         if (cmd->count("--sql") > 0) {
-            auto st = store.database().prepare(opt->sql);
+            // SQL that does not prepare (a typo, an unknown column) is the user's: exit 2.
+            std::optional<sql::Statement> prepared;
+            try {
+                prepared.emplace(store.database().prepare(opt->sql));
+            } catch (const Error& e) {
+                if (e.code() != ErrorCode::Storage || (e.detail() & 0xff) != SQLITE_ERROR) throw;
+                throwInvalid("sql: " + store.database().errorMessage());
+            }
+            sql::Statement& st = *prepared;
             // Refused before it runs: query_only stops writes to this database, but not
             // VACUUM INTO's new file, which SQLite creates before it fails.
             if (!st.readOnly())

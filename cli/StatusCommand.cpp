@@ -449,8 +449,6 @@ void addStatusCommand(CLI::App& app) {
                 printFileChanges(c, where);
             return;
         }
-        std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
-                    "failed", "left (p-steps)", "ETA");
         const RateMachine where = rateMachine(stores);
         const std::string& machine = where.machine;
         // The cores the ETA assumes: --threads, else those of the process running the campaigns
@@ -499,6 +497,9 @@ void addStatusCommand(CLI::App& app) {
         std::int64_t total_retry = 0;
         const std::size_t rows = all_rows.size();
         bool any_wall = false;
+        // After everything is read: a database damaged past its header fails before any output.
+        std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
+                    "failed", "left (p-steps)", "ETA");
         double longest_lone = 0.0; // the longest single task left, on its own core
         double shared = 0.0;       // every campaign's work one after another on all the cores
         for (const auto& [s, retry, largest_left] : all_rows) {

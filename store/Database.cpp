@@ -160,7 +160,18 @@ bool Statement::step() {
     const int rc = sqlite3_step(m_stmt);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    fail(m_db, rc, "executing '" + m_sql.substr(0, 60) + "'");
+    // Named after the file: a command reads several databases. A damaged page shows only when a
+    // statement reaches it, long after the open checked the header.
+    const char* file = sqlite3_db_filename(m_db, "main");
+    const std::string where = file && *file ? std::string(file) + ": " : std::string();
+    const int primary = sqlite3_extended_errcode(m_db) & 0xff;
+    if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
+        fail(m_db, rc, where + "the database is damaged");
+    fail(m_db, rc, where + "executing '" + m_sql.substr(0, 60) + "'");
+}
+
+std::string Database::errorMessage() const {
+    return sqlite3_errmsg(m_db);
 }
 
 void Statement::run() {

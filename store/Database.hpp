@@ -34,6 +34,8 @@ public:
     std::int64_t queryInt(const std::string& sql);
     std::int64_t lastInsertRowid() const;
     int changes() const;
+    // SQLite's message for the last call that failed (a statement that did not prepare, say).
+    std::string errorMessage() const;
     const std::filesystem::path& path() const noexcept { return m_path; }
     sqlite3* handle() const noexcept { return m_db; }
 

@@ -284,6 +284,37 @@ TEST(QueryCommand, FiltersAndJson) {
     EXPECT_EQ(none.out, "[]\n");
 }
 
+// A database whose header reads but whose results table is damaged fails when a command reaches
+// that page: one line that names the file (commands read several) and says it is damaged, before
+// any output, and the file is left as it was.
+TEST(QueryCommand, ADatabaseDamagedPastItsHeaderIsNamed) {
+    const fs::path d = freshDir("damaged");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    std::int64_t page = 0, size = 0;
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "c.sqlite");
+        page = store.database().queryInt(
+            "SELECT rootpage FROM sqlite_master WHERE name = 'task_results'");
+        size = store.database().queryInt("PRAGMA page_size");
+    }
+    ASSERT_GT(page, 1);
+    {
+        std::fstream f(d / "c.sqlite", std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp((page - 1) * size);
+        const std::string junk(static_cast<std::size_t>(size), '\xA5');
+        f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+    }
+    const std::string before = jamsweep::test::slurp(d / "c.sqlite");
+    for (const char* command : {"query", "fit"}) {
+        const Outcome o = sh(std::string(command) + " " + (d / "c.sqlite").string());
+        EXPECT_EQ(o.exit_code, 4) << command << ": " << o.out;
+        EXPECT_EQ(lines(o.out), 1) << command << ": " << o.out;
+        EXPECT_NE(o.out.find("c.sqlite: the database is damaged"), std::string::npos)
+            << command << ": " << o.out;
+    }
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
+}
+
 TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
     const fs::path db = smallCampaign() / "small.sqlite";
     const auto before = fs::last_write_time(db);
@@ -305,6 +336,14 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
             .out,
         "n\n4\n");
     EXPECT_EQ(fs::last_write_time(db), before);
+    // SQL that does not prepare is bad input (exit 2), in SQLite's words.
+    const Outcome typo = sh("query " + db.string() + " --sql \"SELEC 1\"");
+    EXPECT_EQ(typo.exit_code, 2) << typo.out;
+    EXPECT_EQ(lines(typo.out), 1) << typo.out;
+    EXPECT_NE(typo.out.find("sql: near \"SELEC\": syntax error"), std::string::npos) << typo.out;
+    EXPECT_NE(sh("query " + db.string() + " --sql \"SELECT nosuch FROM results\"")
+                  .out.find("sql: no such column: nosuch"),
+              std::string::npos);
     for (const char* bad : {"\"\"", "\"SELECT 1; SELECT 2\""}) {
         const Outcome o = sh("query " + db.string() + " --sql " + bad);
         EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.out;
