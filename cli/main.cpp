@@ -32,6 +32,21 @@ int main(int argc, char** argv) {
     jamsweep::cli::addSlurmCommand(app);
     jamsweep::cli::addTopUpCommand(app);
     jamsweep::cli::addFillCorrelationsCommand(app, exit_code);
+    // A misspelt command: CLI11 would say "A subcommand is required", as if none was given, and
+    // `jamsweep combine --help` would print the top-level help and exit 0.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string names;
+        bool known = false;
+        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+            known = known || sub->get_name() == argv[1];
+        }
+        if (!known) {
+            std::fprintf(stderr, "jamsweep: error: unknown command '%s' (the commands: %s)\n",
+                         argv[1], names.c_str());
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

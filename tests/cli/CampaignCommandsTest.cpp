@@ -1566,3 +1566,16 @@ TEST(RunCommand, ARetryThatFailsAgainIsAFailureOfTheRun) {
     jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(db);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM task_errors"), 2) << "not run again";
 }
+
+// A misspelt command is named, with the commands there are (CLI11 said "A subcommand is
+// required", and `combine --help` printed the top-level help with exit 0).
+TEST(Cli, AMisspeltCommandIsNamedWithTheCommandsThereAre) {
+    for (const char* args : {"combine", "querry x.sqlite", "combine --help"}) {
+        const Outcome o = sh(args);
+        EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
+        EXPECT_EQ(lines(o.out), 1) << args << ": " << o.out;
+        EXPECT_NE(o.out.find("unknown command '"), std::string::npos) << args << ": " << o.out;
+        EXPECT_NE(o.out.find("query, fit, invert, report"), std::string::npos) << o.out;
+    }
+    EXPECT_EQ(sh("query --help").exit_code, 0);
+}
