@@ -20,21 +20,50 @@ struct AnalysisArguments {
         analysis::AnalysisOptions o = options;
         o.critical.gamma_min = gamma_min;
         o.critical.gamma_max = gamma_max;
+        o.campaign = campaign();
         return o;
     }
 
-    // Every database named, positionally (campaign files or databases) or with --db.
+    // Every database named, positionally (campaign files or databases) or with --db. A campaign
+    // file names its default database (<name>.sqlite beside it); given with --db, as for run,
+    // query and status, its database is the --db one, and its campaign's results are read.
     std::vector<std::filesystem::path> databases() const {
         std::vector<std::filesystem::path> out;
-        for (const std::string& t : targets)
-            out.push_back(resolveDatabase(t, ""));
+        std::size_t files = 0;
+        for (const std::string& t : targets) {
+            if (isCampaignFile(t) && !dbs.empty())
+                ++files;
+            else
+                out.push_back(resolveDatabase(t, ""));
+        }
+        if (files > 0 && dbs.size() > 1)
+            throwInvalid("db: with a campaign file, --db is its database: give one, not " +
+                         std::to_string(dbs.size()));
+        if (files > 1)
+            throwInvalid("db: with --db give one campaign file (its campaign's results are read "
+                         "from the database), not " +
+                         std::to_string(files));
         for (const std::string& d : dbs)
             out.emplace_back(d);
         if (out.empty()) throwInvalid("give a campaign file or a database (or --db)");
         return out;
     }
 
-    std::vector<ResultRecord> records() const { return readResults(databases(), options.campaign); }
+    // --campaign, or the campaign of a campaign file given with --db.
+    std::string campaign() const {
+        if (dbs.empty()) return options.campaign;
+        for (const std::string& t : targets) {
+            if (!isCampaignFile(t)) continue;
+            const std::string name = loadCampaign(t).name;
+            if (!options.campaign.empty() && options.campaign != name)
+                throwInvalid("campaign: " + options.campaign + " is not the campaign of " + t +
+                             " (" + name + ")");
+            return name;
+        }
+        return options.campaign;
+    }
+
+    std::vector<ResultRecord> records() const { return readResults(databases(), campaign()); }
 
     std::string source() const {
         const auto d = databases();
@@ -49,7 +78,9 @@ enum class AnalysisFlags { SourcesOnly, Window, Pressures, WindowAndPressures };
 inline void addAnalysisArguments(CLI::App* cmd, AnalysisArguments& a, AnalysisFlags flags) {
     cmd->add_option("targets", a.targets,
                     "Campaign files (.toml) or databases; their results are combined");
-    cmd->add_option("--db", a.dbs, "Results database (repeatable)");
+    cmd->add_option("--db", a.dbs,
+                    "Results database (repeatable); with a campaign file, that file's database "
+                    "(one), of which its campaign's results are read");
     cmd->add_option("--campaign", a.options.campaign, "Only this campaign's results");
     if (flags == AnalysisFlags::Window || flags == AnalysisFlags::WindowAndPressures) {
         cmd->add_option("--gamma-min", a.gamma_min,

@@ -537,6 +537,37 @@ TEST(AnalysisCommands, ADatabaseNamedTwiceCountsOnce) {
     EXPECT_EQ(twice.out, once.out);
 }
 
+// A campaign file with --db, as `run FILE --db DB` made it: that campaign's results in DB (as for
+// query and status), not the file's default database, which does not exist.
+TEST(AnalysisCommands, ACampaignFileWithDbReadsItsCampaignInThatDatabase) {
+    const fs::path d = freshDir("file-with-db");
+    std::ofstream(d / "tiny.toml") << kTiny;
+    std::ofstream(d / "tiny-pressure.toml") << kTinyPressure;
+    const std::string mixed = mixedDatabase().string(), file = (d / "tiny.toml").string();
+    const Outcome via_file = runJamsweep("fit --json " + file + " --db " + mixed);
+    ASSERT_EQ(via_file.exit_code, 0) << via_file.out;
+    EXPECT_EQ(via_file.out, runJamsweep("fit --json " + mixed + " --campaign tiny").out);
+    const Outcome inverted = runJamsweep("invert --format json " + file + " --db " + mixed);
+    ASSERT_EQ(inverted.exit_code, 0) << inverted.out;
+    EXPECT_EQ(inverted.out, runJamsweep("invert --format json " + mixed + " --campaign tiny").out);
+    EXPECT_NE(inverted.out, runJamsweep("invert --format json " + mixed).out)
+        << "the whole database has the direct runs of tiny-pressure too";
+    const Outcome topup =
+        runJamsweep("topup " + file + " --db " + mixed + " --out " + (d / "t.toml").string());
+    EXPECT_EQ(topup.exit_code, 0) << topup.out;
+    const std::pair<std::string, const char*> bad[] = {
+        {"fit " + file + " --db " + mixed + " --db " + mixed, "--db is its database: give one"},
+        {"fit " + file + " " + (d / "tiny-pressure.toml").string() + " --db " + mixed,
+         "give one campaign file"},
+        {"fit " + file + " --db " + mixed + " --campaign tiny-pressure",
+         "tiny-pressure is not the campaign of"}};
+    for (const auto& [args, message] : bad) {
+        const Outcome o = runJamsweep(args);
+        EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
+        EXPECT_NE(o.out.find(message), std::string::npos) << args << ": " << o.out;
+    }
+}
+
 TEST(TopUpCommand, WritesACampaignOfNewSeedsThatRunsAndCombines) {
     // The tiny campaign's runs are short: at a 0.1% target every point is above it. One new run
     // per point (seed 2, tiny ran seed 1), then a second plan over both databases takes seed 3.
