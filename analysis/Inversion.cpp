@@ -207,6 +207,7 @@ FrictionFit fitFriction(const std::vector<InversionPoint>& points, double pi_tar
     f.prefactor = std::exp(l.intercept);
     f.chi2 = l.chi2;
     f.dof = l.dof;
+    f.error_scaled = l.scaled;
     return f;
 }
 

@@ -50,6 +50,7 @@ struct FrictionFit {
     double prefactor = 0.0; // sigma/p at I = 1 on the fitted line
     double chi2 = 0.0;
     int dof = 0;
+    bool error_scaled = false; // phi_err scaled up by sqrt(chi2 / dof): one power law fits badly
 };
 
 FrictionFit fitFriction(const std::vector<InversionPoint>& points, double pi_target, double i_min,

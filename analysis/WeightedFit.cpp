@@ -86,6 +86,7 @@ LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y,
     l.covariance = p.cov(0, 1) - p.x0 * p.cov(1, 1);
     l.chi2 = p.chi2;
     l.dof = p.dof;
+    l.scaled = p.scaled;
     l.points = static_cast<int>(x.size());
     return l;
 }

@@ -34,6 +34,7 @@ struct LineFit {
     double chi2 = 0.0;
     int dof = 0;
     int points = 0;
+    bool scaled = false; // the errors were Birge-scaled (PolynomialFit::scaled)
 };
 
 // The 95% quantile of the chi-square distribution with dof degrees of freedom (Wilson-Hilferty,

@@ -41,7 +41,9 @@ std::string directJson(const std::string& law, const analysis::DirectComparison&
     j.add("compared", d.compared);
     if (d.compared)
         j.add("inverted_nu", d.inverted.nu)
+            .add("inverted_nu_err", d.inverted.nu_err)
             .add("inverted_friction", d.inverted.friction)
+            .add("inverted_friction_err", d.inverted.friction_err)
             .add("nu_deviation", d.nu_deviation)
             .add("friction_deviation", d.friction_deviation);
     else
@@ -106,7 +108,12 @@ void printJson(const std::vector<ModelAnalysis>& all) {
             j.add("i_min", f.i_min).add("i_max", f.i_max);
             j.addInteger("points", f.points);
             if (f.found)
-                j.add("phi", f.phi).add("phi_err", f.phi_err).add("prefactor", f.prefactor);
+                j.add("phi", f.phi)
+                    .add("phi_err", f.phi_err)
+                    .add("prefactor", f.prefactor)
+                    .add("chi2", f.chi2)
+                    .addInteger("dof", f.dof)
+                    .add("phi_err_scaled", f.error_scaled);
             else
                 j.addNull("phi").addNull("phi_err").addNull("prefactor").add("problem", f.problem);
             fits += (fits.empty() ? "\n" : ",\n") + j.str();
@@ -118,10 +125,18 @@ void printJson(const std::vector<ModelAnalysis>& all) {
                 fits.c_str(), direct.c_str());
 }
 
+// `text` left-aligned in `width` columns: printf pads by bytes, and "±" and "σ" take two.
+std::string cell(const std::string& text, std::size_t width) {
+    std::size_t shown = 0;
+    for (unsigned char c : text)
+        shown += (c & 0xC0) != 0x80 ? 1 : 0; // not a UTF-8 continuation byte
+    return text + std::string(width > shown ? width - shown : 0, ' ');
+}
+
 void printTable(const std::vector<ModelAnalysis>& all) {
     for (const ModelAnalysis& a : all) {
         std::printf("%s\n", analysis::describe(a.table.model).c_str());
-        std::printf("  %-10s %-10s %-12s %-18s %-10s %-20s\n", "Pi*", "Gamma", "status", "nu", "I",
+        std::printf("  %-10s %-10s %-12s %-18s %-10s %s\n", "Pi*", "Gamma", "status", "nu", "I",
                     "sigma/p");
         for (const InversionPoint& p : a.inversion) {
             char nu[48] = "", mu[48] = "";
@@ -129,9 +144,10 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                 std::snprintf(nu, sizeof nu, "%.5f ± %.5f", p.nu, p.nu_err);
                 std::snprintf(mu, sizeof mu, "%.4f ± %.4f", p.friction, p.friction_err);
             }
-            std::printf("  %-10.4g %-10.4g %-12s %-18s %-10.4g %-20s%s%s\n", p.pi_target, p.gamma,
-                        std::string(statusName(p.status)).c_str(), nu, p.inertial, mu,
-                        p.note.empty() ? "" : "  ", p.note.c_str());
+            std::printf("  %-10.4g %-10.4g %-12s %s %-10.4g %s%s%s\n", p.pi_target, p.gamma,
+                        std::string(statusName(p.status)).c_str(), cell(nu, 18).c_str(), p.inertial,
+                        p.note.empty() ? mu : cell(mu, 20).c_str(), p.note.empty() ? "" : "  ",
+                        p.note.c_str());
         }
         int inverted = 0, correlated = 0;
         for (const InversionPoint& p : a.inversion)
@@ -144,14 +160,19 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                         inverted - correlated, inverted);
         for (const auto& f : a.friction_fits) {
             if (f.found)
-                std::printf("  phi (Pi* = %g, %g <= I <= %g, %d points): %.4f ± %.4f   paper 1/5\n",
-                            f.pi_target, f.i_min, f.i_max, f.points, f.phi, f.phi_err);
+                std::printf("  phi (Pi* = %g, %g <= I <= %g, %d points): %.4f ± %.4f   paper 1/5  "
+                            "(chi2 %.3g for %d dof%s)\n",
+                            f.pi_target, f.i_min, f.i_max, f.points, f.phi, f.phi_err, f.chi2,
+                            f.dof,
+                            f.error_scaled ? ": one power law fits badly, the error is scaled up "
+                                             "by sqrt(chi2/dof)"
+                                           : "");
             else
                 std::printf("  phi (Pi* = %g): not fitted: %s\n", f.pi_target, f.problem.c_str());
         }
         if (!a.direct.empty())
             std::printf("  direct constant-pressure runs against the inversion:\n  %-10s %-10s "
-                        "%-18s %-18s %-8s %-18s %-18s %-8s\n",
+                        "%-18s %-18s %-8s %-18s %-18s %s\n",
                         "Pi*", "Gamma", "nu direct", "nu inverted", "dev", "sigma/p direct",
                         "sigma/p inverted", "dev");
         for (const auto& d : a.direct) {
@@ -165,9 +186,11 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                 std::snprintf(dn, sizeof dn, "%+.1fσ", d.nu_deviation);
                 std::snprintf(df, sizeof df, "%+.1fσ", d.friction_deviation);
             }
-            std::printf("  %-10.4g %-10.4g %-18s %-18s %-8s %-18s %-18s %-8s%s%s\n",
-                        d.direct.pi_target, d.direct.gamma, nd, ni, dn, fd, fi, df,
-                        d.compared ? "" : "  ", d.note.c_str());
+            std::printf("  %-10.4g %-10.4g %s %s %s %s %s %s%s%s\n", d.direct.pi_target,
+                        d.direct.gamma, cell(nd, 18).c_str(), cell(ni, 18).c_str(),
+                        cell(dn, 8).c_str(), cell(fd, 18).c_str(), cell(fi, 18).c_str(),
+                        d.compared ? df : cell(df, 8).c_str(), d.compared ? "" : "  ",
+                        d.note.c_str());
         }
         std::printf("\n");
     }

@@ -214,6 +214,26 @@ TEST(InvertCommand, ReportsOutOfRangePointsAndFitsPhi) {
         runJamsweep("invert --db " + syntheticDatabase().string() + " --pi 1e-3 --format json");
     ASSERT_EQ(j.exit_code, 0) << j.out;
     EXPECT_NE(j.out.find("\"phi_fits\": ["), std::string::npos) << j.out;
+    // The fit's quality comes with it, as in the report: chi2 for dof = points - 2, at the
+    // first of a few pressures where at least 3 Gamma invert (in a wide I window).
+    std::string fit, pi;
+    for (const char* p : {"3e-4", "1e-3", "3e-3", "1e-2", "3e-2"}) {
+        const Outcome wide = runJamsweep("invert --db " + syntheticDatabase().string() + " --pi " +
+                                         p + " --i-min 1e-6 --i-max 10 --format json");
+        ASSERT_EQ(wide.exit_code, 0) << wide.out;
+        fit = wide.out.substr(wide.out.find("\"phi_fits\": ["));
+        pi = p;
+        if (jsonNumber(fit, "points") >= 3) break;
+    }
+    ASSERT_GE(jsonNumber(fit, "points"), 3) << fit;
+    EXPECT_EQ(jsonNumber(fit, "dof"), jsonNumber(fit, "points") - 2) << fit;
+    EXPECT_GE(jsonNumber(fit, "chi2"), 0.0) << fit;
+    EXPECT_NE(fit.find("\"phi_err_scaled\": "), std::string::npos) << fit;
+    const Outcome t = runJamsweep("invert --db " + syntheticDatabase().string() + " --pi " + pi +
+                                  " --i-min 1e-6 --i-max 10");
+    EXPECT_TRUE(std::regex_search(t.out, std::regex("phi \\(Pi\\* = .*\\(chi2 [0-9.e+-]+ for "
+                                                    "[0-9]+ dof")))
+        << t.out;
 }
 
 TEST(AnalysisCommands, BadInputGetsOneLineAndExitCode2) {
@@ -347,6 +367,18 @@ TEST(InvertCommand, OverlaysDirectConstantPressureRunsOnTheInversion) {
     EXPECT_LT(std::abs(dev), 6.0) << direct;
     const double nu_dev = jsonNumber(direct, "nu_deviation");
     EXPECT_LT(std::abs(nu_dev), 6.0) << direct;
+    // The inverted values come with their errors: the deviation is their difference over both.
+    EXPECT_NEAR(nu_dev,
+                (jsonNumber(direct, "nu") - jsonNumber(direct, "inverted_nu")) /
+                    std::hypot(jsonNumber(direct, "nu_err"), jsonNumber(direct, "inverted_nu_err")),
+                1e-9 * std::max(1.0, std::abs(nu_dev)))
+        << direct;
+    EXPECT_NEAR(dev,
+                (jsonNumber(direct, "friction") - jsonNumber(direct, "inverted_friction")) /
+                    std::hypot(jsonNumber(direct, "friction_err"),
+                               jsonNumber(direct, "inverted_friction_err")),
+                1e-9 * std::max(1.0, std::abs(dev)))
+        << direct;
     const Outcome table = runJamsweep("invert " + mixedDatabase().string() + " --pi 0.02");
     ASSERT_EQ(table.exit_code, 0) << table.out;
     EXPECT_NE(table.out.find("direct constant-pressure runs"), std::string::npos) << table.out;
