@@ -45,6 +45,8 @@ EnergyBalance energyBalance(const ModelTable& table, std::optional<double> nu_c)
               e.haff_err > 0.0))
             continue;
         const double ratio = e.haff / e.work;
+        eb.gamma_min = x.empty() ? e.gamma : std::min(eb.gamma_min, e.gamma);
+        eb.gamma_max = x.empty() ? e.gamma : std::max(eb.gamma_max, e.gamma);
         eb.ratio_min = x.empty() ? ratio : std::min(eb.ratio_min, ratio);
         eb.ratio_max = x.empty() ? ratio : std::max(eb.ratio_max, ratio);
         x.push_back(std::log(e.work));

@@ -28,6 +28,9 @@ struct EnergyBalance {
     std::string problem;
     double exponent = 0.0, exponent_err = 0.0, prefactor = 0.0;
     int fit_points = 0;
+    // The Gamma range of the fitted points: every Gamma at those nu, as the paper's Fig. 4 (the
+    // Gamma window of nu_c and the exponents does not apply).
+    double gamma_min = 0.0, gamma_max = 0.0;
     // nu T^(3/2) / (Sigma Gamma), smallest and largest over the fitted points: Eq. 7 of the paper
     // writes it as about 1, a scaling estimate whose constant the paper does not give.
     double ratio_min = 0.0, ratio_max = 0.0;

@@ -70,14 +70,21 @@ void printTable(const std::vector<ModelAnalysis>& all) {
         }
         // The paper's ~0.9 is for the two volume fractions nearest nu_c; fitted on every nu (no
         // nu_c) the exponent is printed, not compared.
-        if (a.energy.found)
-            std::printf("  energy balance exponent %s %s\n",
+        // Every Gamma at those nu, as the paper's Fig. 4: the window above does not apply.
+        if (a.energy.found) {
+            std::string nus;
+            for (double nu : a.energy.fit_nus)
+                nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%g");
+            std::printf("  energy balance exponent %s %s\n    (%d points at nu = %s and every "
+                        "Gamma, %g to %g: the window is for nu_c and the exponents)\n",
                         pm(a.energy.exponent, a.energy.exponent_err).c_str(),
                         a.energy.near_nu_c ? versus(a.energy.exponent, a.energy.exponent_err,
                                                     a.paper.energy_exponent, "~0.9")
                                                  .c_str()
-                                           : "(over every nu, no nu_c: not the paper's quantity)");
-        else
+                                           : "(over every nu, no nu_c: not the paper's quantity)",
+                        a.energy.fit_points, a.energy.near_nu_c ? nus.c_str() : "every nu",
+                        a.energy.gamma_min, a.energy.gamma_max);
+        } else
             std::printf("  energy balance exponent not fitted: %s\n", a.energy.problem.c_str());
         const auto bad = a.imprecise();
         std::printf("  %zu of %zu state points above 3%% relative error in Sigma or Pi\n\n",
@@ -122,7 +129,10 @@ void printJson(const std::vector<ModelAnalysis>& all) {
             nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%.17g");
         if (a.energy.found)
             j.add("energy_exponent", a.energy.exponent)
-                .add("energy_exponent_err", a.energy.exponent_err);
+                .add("energy_exponent_err", a.energy.exponent_err)
+                .addInteger("energy_fit_points", a.energy.fit_points)
+                .add("energy_gamma_min", a.energy.gamma_min)
+                .add("energy_gamma_max", a.energy.gamma_max);
         else
             j.addNull("energy_exponent")
                 .addNull("energy_exponent_err")

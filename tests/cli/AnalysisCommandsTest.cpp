@@ -150,6 +150,10 @@ TEST(FitCommand, RecoversTheSyntheticModelFromADatabase) {
     EXPECT_NE(o.out.find("\"energy_near_nu_c\": true, \"energy_fit_nus\": [0.64"),
               std::string::npos)
         << o.out;
+    // ... at every Gamma of those two: 18 points, 1e-5 to 1e-1.
+    EXPECT_EQ(jsonNumber(o.out, "energy_fit_points"), 18) << o.out;
+    EXPECT_NEAR(jsonNumber(o.out, "energy_gamma_min"), 1e-5, 1e-18) << o.out;
+    EXPECT_NEAR(jsonNumber(o.out, "energy_gamma_max"), 0.1, 1e-15) << o.out;
     const Outcome table = runJamsweep("fit " + syntheticDatabase().string());
     ASSERT_EQ(table.exit_code, 0) << table.out;
     EXPECT_NE(table.out.find("paper 5/7"), std::string::npos) << table.out;
@@ -195,6 +199,11 @@ TEST(FitCommand, WithoutNuCTheTextStillGivesTheEnergyExponentAndThePrecision) {
     EXPECT_NE(o.out.find("not the paper's quantity"), std::string::npos) << o.out;
     EXPECT_EQ(o.out.find("paper ~0.9"), std::string::npos) << o.out;
     EXPECT_NE(o.out.find("0 of 99 state points above 3%"), std::string::npos) << o.out;
+    // Which points: every Gamma of every nu, whatever the window.
+    EXPECT_NE(o.out.find("(99 points at nu = every nu and every Gamma, 1e-05 to 0.1: the window "
+                         "is for nu_c and the exponents)"),
+              std::string::npos)
+        << o.out;
     const Outcome j = runJamsweep("fit --json " + db + " --gamma-min 10");
     ASSERT_EQ(j.exit_code, 0) << j.out;
     EXPECT_NE(j.out.find("\"gamma_min\": null, \"gamma_max\": null"), std::string::npos) << j.out;
