@@ -112,10 +112,15 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& all_records,
                                    : "no constant-volume results of law '" + o.law + "'");
     if (tables.size() > 1) {
         std::string names;
-        for (const ModelTable& t : tables)
+        bool one_law = true;
+        for (const ModelTable& t : tables) {
             names += (names.empty() ? "" : "; ") + describe(t.model);
+            one_law = one_law && t.model.law == tables.front().model.law;
+        }
+        // --law cannot tell models of one law apart (another N, eta or dt).
         throwInvalid("the results hold " + std::to_string(tables.size()) + " models (" + names +
-                     "): choose one with --law, or one campaign with --campaign");
+                     (one_law ? "): give only the databases of one, or one campaign with --campaign"
+                              : "): choose one with --law, or one campaign with --campaign"));
     }
     const ModelTable& table = tables.front();
 

@@ -162,7 +162,9 @@ void addFitCommand(CLI::App& app) {
     CLI::App* cmd =
         app.add_subcommand("fit", "nu_c, alpha, beta and phi per contact law (read-only)");
     addAnalysisArguments(cmd, *args, AnalysisFlags::Window);
-    cmd->add_flag("--json", *json, "One JSON object, keyed by law");
+    cmd->add_flag("--json", *json,
+                  "One JSON object, keyed by model: its law, or law-n<N>-eta<E>-dt<DT> when models "
+                  "share a law (the prefix of report's file names); each carries n, eta and dt");
     cmd->callback([args, json]() {
         analysis::AnalysisOptions o = args->resolved();
         o.invert = false;

@@ -142,6 +142,17 @@ TEST(TopUpPlan, RefusesAmbiguousModelsMixedProtocolsAndBadOptions) {
     TopUpOptions hertz;
     hertz.law = "hertz";
     EXPECT_EQ(planTopUp(two_laws, {}, hertz).model.law, "hertz");
+    // Two N of one law: --law cannot choose, so it is not offered.
+    ResultRecord small = run(0.63, 1e-4, 0.06, 1);
+    small.n = 500, small.task_hash += "-500";
+    try {
+        planTopUp({run(0.63, 1e-4, 0.06, 1), small}, {}, {});
+        FAIL() << "planned over two models";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).find("--law"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("give only the databases of one"), std::string::npos)
+            << e.what();
+    }
     // Runs of one point with production strains 10 and 20: a new run cannot repeat both.
     try {
         planTopUp({run(0.63, 1e-4, 0.06, 1), run(0.63, 1e-4, 0.06, 2, "linear", 20.0)}, {}, {});
