@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "analysis/CriticalPoint.hpp"
@@ -162,6 +163,18 @@ void addQueryCommand(CLI::App& app) {
             if (bound && !(std::isfinite(*bound) && *bound > 0.0))
                 throwInvalid(std::string(option) + ": must be a positive number, got " +
                              analysis::numberText(*bound, "%g"));
+        for (const auto& [option, bound] :
+             {std::pair{"nu-min", opt->nu_min}, std::pair{"nu-max", opt->nu_max}})
+            if (bound && *bound > 1.0)
+                throwInvalid(std::string(option) + ": must be a volume fraction in (0, 1], got " +
+                             analysis::numberText(*bound, "%g"));
+        // An empty range is a mistake, not a question whose answer is no rows.
+        for (const auto& [name, lo, hi] : {std::tuple{"nu", opt->nu_min, opt->nu_max},
+                                           std::tuple{"gamma", opt->gamma_min, opt->gamma_max}})
+            if (lo && hi && *lo > *hi)
+                throwInvalid(std::string(name) + "-min " + analysis::numberText(*lo, "%g") +
+                             " is above " + name + "-max " + analysis::numberText(*hi, "%g") +
+                             ": the range is empty");
         if (cmd->count("--sql") > 0) {
             for (const char* filter :
                  {"--campaign", "--law", "--nu-min", "--nu-max", "--gamma-min", "--gamma-max"})

@@ -385,6 +385,11 @@ TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
          "replaces the campaign selection"},
         {"query " + db + " --gamma-min 0", "gamma-min: must be a positive number, got 0"},
         {"query " + db + " --nu-max -0.5", "nu-max: must be a positive number, got -0.5"},
+        {"query " + db + " --nu-min 2", "nu-min: must be a volume fraction in (0, 1], got 2"},
+        {"query " + db + " --nu-min 0.65 --nu-max 0.64",
+         "nu-min 0.65 is above nu-max 0.64: the range is empty"},
+        {"query " + db + " --gamma-min 0.1 --gamma-max 0.01",
+         "gamma-min 0.1 is above gamma-max 0.01: the range is empty"},
     };
     for (const auto& [args, word] : cases) {
         const Outcome o = sh(args);
