@@ -16,6 +16,7 @@
 #include "cli/DatabaseArgument.hpp"
 #include "cli/MachineDescription.hpp"
 #include "cli/NumberValidators.hpp"
+#include "cli/ShellWord.hpp"
 #include "cli/StopSignal.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ProcessRecord.hpp"
@@ -79,7 +80,7 @@ std::string commandLine() {
 std::string joinTargets(const std::vector<std::string>& targets) {
     std::string out;
     for (const std::string& t : targets)
-        out += (out.empty() ? "" : " ") + t;
+        out += (out.empty() ? "" : " ") + shellWord(t);
     return out;
 }
 
@@ -149,7 +150,7 @@ std::vector<std::unique_ptr<DatabaseRun>> collectDatabases(const RunOptions& opt
 std::string resumeHint(const RunOptions& opt) {
     std::string hint = "jamsweep resume " + joinTargets(opt.targets);
     const bool files = std::any_of(opt.targets.begin(), opt.targets.end(), isCampaignFile);
-    if (files && !opt.db.empty()) hint += " --db " + opt.db;
+    if (files && !opt.db.empty()) hint += " --db " + shellWord(opt.db);
     if (opt.order != taskOrderName(TaskOrder::LongestFirst)) hint += " --order " + opt.order;
     if (opt.targets.size() > 1 && opt.threads > 0)
         hint += " --threads " + std::to_string(opt.threads);

@@ -14,6 +14,7 @@
 #include "cli/DatabaseArgument.hpp"
 #include "cli/MachineDescription.hpp"
 #include "cli/NumberValidators.hpp"
+#include "cli/ShellWord.hpp"
 #include "store/ProcessLock.hpp"
 #include "store/ProcessLog.hpp"
 #include "store/ResultReader.hpp"
@@ -337,12 +338,12 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
         all += t.cost;
     std::error_code ec;
     const std::string db_option =
-        db == defaultDatabasePath(c) ? std::string() : " --db " + db.string();
+        db == defaultDatabasePath(c) ? std::string() : " --db " + shellWord(db.string());
     if (!std::filesystem::exists(db, ec)) {
         std::printf("%s: not run yet (no %s): %zu tasks, %s particle-steps; `jamsweep run %s%s` "
                     "starts it\n",
                     c.path.c_str(), db.c_str(), specs.size(), particleSteps(all).c_str(),
-                    c.path.c_str(), db_option.c_str());
+                    shellWord(c.path.string()).c_str(), db_option.c_str());
         return;
     }
     ResultStore store = ResultStore::openForReading(db);
@@ -393,7 +394,7 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
     std::printf("%s: campaign %s is not in %s yet: %zu tasks, %s particle-steps; `jamsweep run "
                 "%s%s` adds it\n",
                 c.path.c_str(), c.name.c_str(), db.c_str(), specs.size(),
-                particleSteps(all).c_str(), c.path.c_str(), db_option.c_str());
+                particleSteps(all).c_str(), shellWord(c.path.string()).c_str(), db_option.c_str());
 }
 
 } // namespace

@@ -16,6 +16,7 @@
 #include "analysis/TopUpPlan.hpp"
 #include "cli/AnalysisArguments.hpp"
 #include "cli/NumberValidators.hpp"
+#include "cli/ShellWord.hpp"
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
 #include "store/ResultReader.hpp"
@@ -186,7 +187,7 @@ void run(const TopUpArguments& a) {
     expandTasks(parseCampaign(text, out.string()));
     writeNewFile(out, text);
     std::printf("wrote %s: %zu new runs, %.3g particle-steps. Run it with:\n  jamsweep run %s\n",
-                out.c_str(), plan.newRuns(), plan.cost, out.c_str());
+                out.c_str(), plan.newRuns(), plan.cost, shellWord(out.string()).c_str());
 }
 
 } // namespace

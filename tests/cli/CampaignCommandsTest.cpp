@@ -1584,3 +1584,20 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheCommandsThereAre) {
     }
     EXPECT_EQ(sh("query --help").exit_code, 0);
 }
+
+// The commands status suggests are shell words: a campaign in a directory with a space (and a
+// quote) is quoted, and the suggestion pasted back into a shell runs it.
+TEST(StatusCommand, TheCommandItSuggestsRunsAsPastedForAPathWithASpace) {
+    const fs::path d = freshDir("status-space") / "my dir's";
+    fs::create_directories(d);
+    const std::string file = writeCampaign(d, "spaced", "5e-2");
+    const Outcome o = sh("status '" + std::regex_replace(file, std::regex("'"), "'\\''") + "'");
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(o.out, m, std::regex("`jamsweep (run [^`]+)` starts it")))
+        << o.out;
+    EXPECT_NE(m[1].str().find("'\\''"), std::string::npos) << m[1];
+    const Outcome ran = sh(m[1].str() + " --threads 1");
+    EXPECT_EQ(ran.exit_code, 0) << m[1] << ": " << ran.out;
+    EXPECT_TRUE(fs::exists(d / "spaced.sqlite"));
+}
