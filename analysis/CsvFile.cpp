@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include "engine/Error.hpp"
@@ -20,13 +22,18 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& t
     const std::filesystem::path tmp =
         path.string() + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
     {
+        errno = 0;
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        const int open_errno = out ? 0 : errno; // why it did not open: a read-only directory, say
         out << text;
         out.flush();
         if (!out) {
+            const int why = open_errno ? open_errno : errno;
             std::error_code ec;
             std::filesystem::remove(tmp, ec);
-            throw Error(ErrorCode::Storage, path.string() + ": cannot write");
+            throw Error(ErrorCode::Storage,
+                        path.string() + ": cannot write" +
+                            (why ? " (" + std::string(std::strerror(why)) + ")" : std::string()));
         }
     }
     std::error_code ec;
