@@ -28,6 +28,15 @@ std::string versus(double v, double e, std::optional<double> paper, const char* 
     return buf;
 }
 
+// A value, then what it is set against (if anything: no padding and no trailing space then).
+std::string beside(const std::string& value, const std::string& against, std::size_t width = 20) {
+    if (against.empty()) return value;
+    std::size_t shown = 0; // characters, not bytes ("±" takes two)
+    for (unsigned char c : value)
+        shown += (c & 0xC0) != 0x80 ? 1 : 0;
+    return value + std::string(width > shown ? width - shown : 1, ' ') + against;
+}
+
 void printTable(const std::vector<ModelAnalysis>& all) {
     for (const ModelAnalysis& a : all) {
         const auto& c = a.critical;
@@ -59,14 +68,18 @@ void printTable(const std::vector<ModelAnalysis>& all) {
             std::printf("  nu_c   %-20s (from Sigma %s, from Pi %s)\n",
                         pm(c.nu_c, c.nu_c_err).c_str(), one(c.from_sigma).c_str(),
                         one(c.from_pi).c_str());
-            std::printf(
-                "  alpha  %-20s %s\n", pm(c.alpha.value, c.alpha.error).c_str(),
-                versus(c.alpha.value, c.alpha.error, a.paper.alpha, "5/7 = 0.7143").c_str());
-            std::printf("  beta   %-20s %s\n", pm(c.beta.value, c.beta.error).c_str(),
-                        versus(c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.5714").c_str());
-            std::printf("  phi    %-20s %s   [2(alpha - beta)/(2 - beta)]\n",
-                        pm(c.phi, c.phi_err).c_str(),
-                        versus(c.phi, c.phi_err, a.paper.phi_relation, "1/5 = 0.2000").c_str());
+            std::printf("  alpha  %s\n",
+                        beside(pm(c.alpha.value, c.alpha.error),
+                               versus(c.alpha.value, c.alpha.error, a.paper.alpha, "5/7 = 0.7143"))
+                            .c_str());
+            std::printf("  beta   %s\n",
+                        beside(pm(c.beta.value, c.beta.error),
+                               versus(c.beta.value, c.beta.error, a.paper.beta, "4/7 = 0.5714"))
+                            .c_str());
+            const std::string phi_vs =
+                versus(c.phi, c.phi_err, a.paper.phi_relation, "1/5 = 0.2000");
+            std::printf("  phi    %s   [2(alpha - beta)/(2 - beta)]\n",
+                        beside(pm(c.phi, c.phi_err), phi_vs).c_str());
         }
         // The paper's ~0.9 is for the two volume fractions nearest nu_c; fitted on every nu (no
         // nu_c) the exponent is printed, not compared.
@@ -75,13 +88,15 @@ void printTable(const std::vector<ModelAnalysis>& all) {
             std::string nus;
             for (double nu : a.energy.fit_nus)
                 nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%g");
-            std::printf("  energy balance exponent %s %s\n    (%d points at nu = %s and every "
+            std::printf("  energy balance exponent %s\n    (%d points at nu = %s and every "
                         "Gamma, %g to %g: the window is for nu_c and the exponents)\n",
-                        pm(a.energy.exponent, a.energy.exponent_err).c_str(),
-                        a.energy.near_nu_c ? versus(a.energy.exponent, a.energy.exponent_err,
-                                                    a.paper.energy_exponent, "~0.9")
-                                                 .c_str()
-                                           : "(over every nu, no nu_c: not the paper's quantity)",
+                        beside(pm(a.energy.exponent, a.energy.exponent_err),
+                               a.energy.near_nu_c
+                                   ? versus(a.energy.exponent, a.energy.exponent_err,
+                                            a.paper.energy_exponent, "~0.9")
+                                   : "(over every nu, no nu_c: not the paper's quantity)",
+                               0)
+                            .c_str(),
                         a.energy.fit_points, a.energy.near_nu_c ? nus.c_str() : "every nu",
                         a.energy.gamma_min, a.energy.gamma_max);
         } else
