@@ -51,14 +51,22 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads,
     // A Progress may see more than one sweep: each begin() starts the counts afresh.
     m_done = m_failed = m_running = m_interrupted = 0;
     m_done_cost = 0.0;
-    m_start = m_last_draw = std::chrono::steady_clock::now();
+    m_slot_s = 0.0;
+    m_start = m_last_draw = m_last_count = std::chrono::steady_clock::now();
     stamp();
     std::fprintf(m_out, "jamsweep: %zu task%s to run on %d thread%s\n", tasks.size(),
                  tasks.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
     std::fflush(m_out);
 }
 
+void Progress::countSlots() {
+    const auto now = std::chrono::steady_clock::now();
+    m_slot_s += m_running * std::chrono::duration<double>(now - m_last_count).count();
+    m_last_count = now;
+}
+
 void Progress::started(std::size_t i) {
+    countSlots();
     m_state[i] = 1;
     ++m_running;
     if (!m_live) {
@@ -78,6 +86,7 @@ double Progress::startFraction(std::size_t i, const TaskOutcome& o) const {
 }
 
 void Progress::finished(std::size_t i, const TaskOutcome& o) {
+    countSlots();
     --m_running;
     clearLine();
     stamp();
@@ -118,13 +127,14 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
             if (done > 0.0)
                 m_baseline[i] = std::min(1.0, done / (c.equilibrate_strain + c.production_strain));
         }
+    countSlots();
     const auto now = std::chrono::steady_clock::now();
     const std::chrono::duration<double> interval =
         m_live ? std::chrono::duration<double>(0.25) : m_log_interval;
     if (now - m_last_draw < interval) return;
     m_last_draw = now;
     // ETA = elapsed * (work left) / (work done by this process), in particle-steps.
-    double running_here = 0.0, running_left = 0.0;
+    double running_here = 0.0, running_left = 0.0, largest_left = 0.0;
     std::string strains;
     int shown = 0;
     for (std::size_t i = 0; i < m_state.size(); ++i) {
@@ -136,6 +146,7 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
         const double cost = (*m_tasks)[i].spec.cost;
         running_here += cost * std::max(0.0, fraction - std::max(0.0, m_baseline[i]));
         running_left += cost * (1.0 - fraction);
+        largest_left = std::max(largest_left, cost * (1.0 - fraction));
         if (shown++ < 4) {
             char buf[48];
             std::snprintf(buf, sizeof buf, " %.2f/%.3g", done, total);
@@ -145,10 +156,17 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
     // A waiting task counts whole, even if it holds a checkpoint: slightly pessimistic.
     double waiting = 0.0;
     for (std::size_t i = 0; i < m_state.size(); ++i)
-        if (m_state[i] == 0) waiting += (*m_tasks)[i].spec.cost;
+        if (m_state[i] == 0)
+            waiting += (*m_tasks)[i].spec.cost,
+                largest_left = std::max(largest_left, (*m_tasks)[i].spec.cost);
     const double elapsed = std::chrono::duration<double>(now - m_start).count();
     const double here = m_done_cost + running_here;
-    const double eta = here > 0 ? elapsed * (waiting + running_left) / here : NAN;
+    // The work left at this process's pace, but no sooner than the largest task left alone on
+    // one slot, at the pace of a slot (the last long task of a sweep runs on one core).
+    const double eta =
+        here > 0 && m_slot_s > 0
+            ? std::max(elapsed * (waiting + running_left) / here, largest_left * m_slot_s / here)
+            : NAN;
     stamp();
     std::fprintf(m_out, "%s[%d/%zu done, %d running, %d failed] strain%s  ETA %s%s",
                  m_live ? "\r\033[K" : "progress ", m_done, m_state.size(), m_running, m_failed,

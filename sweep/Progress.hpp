@@ -52,7 +52,11 @@ private:
     int m_threads = 1;
     int m_done = 0, m_failed = 0, m_running = 0, m_interrupted = 0;
     double m_done_cost = 0.0; // cost of the work this process finished
-    std::chrono::steady_clock::time_point m_start, m_last_draw;
+    // Seconds of running tasks summed over the slots (one task a slot), for the work a slot does
+    // in a second: the largest task left takes its own time on one slot, whatever the rest.
+    double m_slot_s = 0.0;
+    std::chrono::steady_clock::time_point m_start, m_last_draw, m_last_count;
+    void countSlots(); // adds the running tasks' time since the last count to m_slot_s
 };
 
 std::string formatDuration(double seconds);
