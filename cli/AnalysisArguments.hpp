@@ -43,6 +43,12 @@ struct AnalysisArguments {
             throwInvalid("db: with --db give one campaign file (its campaign's results are read "
                          "from the database), not " +
                          std::to_string(files));
+        // The file's campaign selects the rows of every database read: another one beside it
+        // would be filtered by a campaign it may not hold.
+        if (files > 0 && !out.empty())
+            throwInvalid("db: a campaign file with --db reads that campaign from the --db "
+                         "database; give " +
+                         out.front().string() + " in another command, or use --campaign");
         for (const std::string& d : dbs)
             out.emplace_back(d);
         if (out.empty()) throwInvalid("give a campaign file or a database (or --db)");

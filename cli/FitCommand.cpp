@@ -8,6 +8,7 @@
 #include "cli/AnalysisArguments.hpp"
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
+#include "cli/TextWidth.hpp"
 
 namespace jamsweep::cli {
 
@@ -30,11 +31,7 @@ std::string versus(double v, double e, std::optional<double> paper, const char* 
 
 // A value, then what it is set against (if anything: no padding and no trailing space then).
 std::string beside(const std::string& value, const std::string& against, std::size_t width = 20) {
-    if (against.empty()) return value;
-    std::size_t shown = 0; // characters, not bytes ("±" takes two)
-    for (unsigned char c : value)
-        shown += (c & 0xC0) != 0x80 ? 1 : 0;
-    return value + std::string(width > shown ? width - shown : 1, ' ') + against;
+    return against.empty() ? value : padded(value, width, 1) + against;
 }
 
 void printTable(const std::vector<ModelAnalysis>& all) {
@@ -88,17 +85,17 @@ void printTable(const std::vector<ModelAnalysis>& all) {
             std::string nus;
             for (double nu : a.energy.fit_nus)
                 nus += (nus.empty() ? "" : ", ") + analysis::numberText(nu, "%g");
-            std::printf("  energy balance exponent %s\n    (%d points at nu = %s and every "
-                        "Gamma, %g to %g: the window is for nu_c and the exponents)\n",
-                        beside(pm(a.energy.exponent, a.energy.exponent_err),
-                               a.energy.near_nu_c
-                                   ? versus(a.energy.exponent, a.energy.exponent_err,
-                                            a.paper.energy_exponent, "~0.9")
-                                   : "(over every nu, no nu_c: not the paper's quantity)",
-                               0)
-                            .c_str(),
-                        a.energy.fit_points, a.energy.near_nu_c ? nus.c_str() : "every nu",
-                        a.energy.gamma_min, a.energy.gamma_max);
+            std::printf(
+                "  energy balance exponent %s\n    (%d points at %s and every "
+                "Gamma, %g to %g: the window is for nu_c and the exponents)\n",
+                beside(pm(a.energy.exponent, a.energy.exponent_err),
+                       a.energy.near_nu_c ? versus(a.energy.exponent, a.energy.exponent_err,
+                                                   a.paper.energy_exponent, "~0.9")
+                                          : "(over every nu, no nu_c: not the paper's quantity)",
+                       0)
+                    .c_str(),
+                a.energy.fit_points, a.energy.near_nu_c ? ("nu = " + nus).c_str() : "every nu",
+                a.energy.gamma_min, a.energy.gamma_max);
         } else
             std::printf("  energy balance exponent not fitted: %s\n", a.energy.problem.c_str());
         const auto bad = a.imprecise();
@@ -151,6 +148,9 @@ void printJson(const std::vector<ModelAnalysis>& all) {
         else
             j.addNull("energy_exponent")
                 .addNull("energy_exponent_err")
+                .addInteger("energy_fit_points", a.energy.fit_points)
+                .addNull("energy_gamma_min")
+                .addNull("energy_gamma_max")
                 .add("energy_problem", a.energy.problem);
         j.add("energy_near_nu_c", a.energy.near_nu_c).addJson("energy_fit_nus", "[" + nus + "]");
         j.addInteger("points", static_cast<std::int64_t>(a.table.points.size()));

@@ -6,6 +6,7 @@
 #include "cli/AnalysisArguments.hpp"
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
+#include "cli/TextWidth.hpp"
 
 namespace jamsweep::cli {
 
@@ -125,14 +126,6 @@ void printJson(const std::vector<ModelAnalysis>& all) {
                 fits.c_str(), direct.c_str());
 }
 
-// `text` left-aligned in `width` columns: printf pads by bytes, and "±" and "σ" take two.
-std::string cell(const std::string& text, std::size_t width) {
-    std::size_t shown = 0;
-    for (unsigned char c : text)
-        shown += (c & 0xC0) != 0x80 ? 1 : 0; // not a UTF-8 continuation byte
-    return text + std::string(width > shown ? width - shown : 0, ' ');
-}
-
 void printTable(const std::vector<ModelAnalysis>& all) {
     for (const ModelAnalysis& a : all) {
         std::printf("%s\n", analysis::describe(a.table.model).c_str());
@@ -145,9 +138,9 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                 std::snprintf(mu, sizeof mu, "%.4f ± %.4f", p.friction, p.friction_err);
             }
             std::printf("  %-10.4g %-10.4g %-12s %s %-10.4g %s%s%s\n", p.pi_target, p.gamma,
-                        std::string(statusName(p.status)).c_str(), cell(nu, 18).c_str(), p.inertial,
-                        p.note.empty() ? mu : cell(mu, 20).c_str(), p.note.empty() ? "" : "  ",
-                        p.note.c_str());
+                        std::string(statusName(p.status)).c_str(), padded(nu, 18).c_str(),
+                        p.inertial, p.note.empty() ? mu : padded(mu, 20).c_str(),
+                        p.note.empty() ? "" : "  ", p.note.c_str());
         }
         int inverted = 0, correlated = 0;
         for (const InversionPoint& p : a.inversion)
@@ -187,9 +180,9 @@ void printTable(const std::vector<ModelAnalysis>& all) {
                 std::snprintf(df, sizeof df, "%+.1fσ", d.friction_deviation);
             }
             std::printf("  %-10.4g %-10.4g %s %s %s %s %s %s%s%s\n", d.direct.pi_target,
-                        d.direct.gamma, cell(nd, 18).c_str(), cell(ni, 18).c_str(),
-                        cell(dn, 8).c_str(), cell(fd, 18).c_str(), cell(fi, 18).c_str(),
-                        d.compared ? df : cell(df, 8).c_str(), d.compared ? "" : "  ",
+                        d.direct.gamma, padded(nd, 18).c_str(), padded(ni, 18).c_str(),
+                        padded(dn, 8).c_str(), padded(fd, 18).c_str(), padded(fi, 18).c_str(),
+                        d.compared ? df : padded(df, 8).c_str(), d.compared ? "" : "  ",
                         d.note.c_str());
         }
         std::printf("\n");

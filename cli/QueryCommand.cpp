@@ -11,8 +11,8 @@
 #include <tuple>
 #include <vector>
 
-#include "analysis/CriticalPoint.hpp"
 #include "analysis/NumberText.hpp"
+#include "analysis/WindowTolerance.hpp"
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
 #include "engine/ContactLaw.hpp"

@@ -290,7 +290,7 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     if (r.failed > 0) {
         std::string paths;
         for (auto& d : dbs)
-            if (d->process) paths += " " + d->path.string();
+            if (d->process) paths += " " + shellWord(d->path.string());
         std::printf("%d tasks failed; their errors are in the database (jamsweep status%s)\n",
                     r.failed, paths.c_str());
         exit_code = 3;

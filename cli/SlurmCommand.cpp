@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/NumberValidators.hpp"
+#include "cli/ShellWord.hpp"
 #include "engine/Error.hpp"
 #include "sweep/Campaign.hpp"
 #include "sweep/TaskIdentity.hpp"
@@ -25,7 +26,8 @@ struct SlurmOptions {
     std::string order; // passed on to run when set
 };
 
-// Quoted for bash: single quotes, with any single quote spelled '\''.
+// Quoted for bash: single quotes, with any single quote spelled '\'' (always, in the script: its
+// text, and so its checksum line, stays that of earlier builds; shellWord for what is printed).
 std::string quoted(const std::string& s) {
     std::string out = "'";
     for (char c : s)
@@ -216,7 +218,7 @@ void addSlurmCommand(CLI::App& app) {
                               : absolutePath(o->output);
         std::string targets;
         for (const std::filesystem::path& campaign : campaigns)
-            targets += (targets.empty() ? "" : " ") + quoted(campaign.string());
+            targets += (targets.empty() ? "" : " ") + shellWord(campaign.string());
         // sbatchScript may refuse
         writeReplacing(script, withChecksum(sbatchScript(*o, cs, binary, campaigns)));
         std::printf("wrote %s (%d nodes, time limit %s)\n"
@@ -224,8 +226,8 @@ void addSlurmCommand(CLI::App& app) {
                     "watch it:       jamsweep status %s   (see docs/cluster.md while it runs)\n"
                     "after a time-limit kill or a crash, submit the same script again: the "
                     "campaign%s\n",
-                    script.c_str(), o->nodes, o->time.c_str(), script.c_str(), targets.c_str(),
-                    cs.size() > 1 ? "s resume" : " resumes");
+                    script.c_str(), o->nodes, o->time.c_str(), shellWord(script.string()).c_str(),
+                    targets.c_str(), cs.size() > 1 ? "s resume" : " resumes");
     });
 }
 

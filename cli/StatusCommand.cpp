@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <thread>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -64,12 +65,14 @@ std::map<std::string, LawRate> sumRates(std::vector<FinishedTaskTime> all) {
 struct RateMachine {
     std::string machine;
     const char* label = "this machine";
-    int threads = 0; // of the process running them now; 0 when none is
+    int threads = 0; // of the processes running them now (each once); 0 when none is
 };
 
 RateMachine rateMachine(std::vector<ResultStore>& stores) {
     RateMachine r;
     std::string seen;
+    // One process running several databases has a row in each: its threads count once.
+    std::set<std::tuple<std::string, std::int64_t, std::string>> live;
     const std::optional<std::int64_t> now = parseUtc(utcNow());
     for (ResultStore& store : stores) {
         if (store.schemaVersion() < 4) continue;
@@ -78,8 +81,8 @@ RateMachine rateMachine(std::vector<ResultStore>& stores) {
             if (p.ended_at || !p.machine || p.machine->empty() || !beat || !now ||
                 *now - *beat > 300 || p.command.find("--mpi") != std::string::npos)
                 continue;
-            if (p.last_seen_at > seen)
-                seen = p.last_seen_at, r.machine = *p.machine, r.threads = p.threads;
+            if (live.emplace(p.host, p.pid, p.started_at).second) r.threads += p.threads;
+            if (p.last_seen_at > seen) seen = p.last_seen_at, r.machine = *p.machine;
         }
     }
     if (!r.machine.empty()) {
@@ -165,19 +168,25 @@ void printRow(const std::string& name, const CampaignStatus& s, const Eta& e, st
 // The failed tasks of a campaign that its next run would retry (attempts below the file's
 // max_attempts; a run's --max-attempts can change that): their count and expected cost. None if
 // the stored text does not parse (a newer file format, say).
-std::pair<std::int64_t, double> retriable(ResultStore& store, const StoredCampaign& c) {
+struct Retriable {
+    std::int64_t count = 0;
+    double cost = 0.0, largest = 0.0;
+};
+
+Retriable retriable(ResultStore& store, const StoredCampaign& c) {
     int max_attempts = 0;
     try {
         max_attempts = parseCampaign(c.text, c.name).max_attempts;
     } catch (const Error&) {
-        return {0, 0.0};
+        return {};
     }
     auto st = store.database().prepare(
-        "SELECT count(*), total(t.cost) FROM campaign_tasks ct JOIN tasks t ON t.id = ct.task_id "
-        "WHERE ct.campaign_id = ? AND t.status = 'failed' AND t.attempts < ?");
+        "SELECT count(*), total(t.cost), coalesce(max(t.cost), 0) FROM campaign_tasks ct JOIN "
+        "tasks t ON t.id = ct.task_id WHERE ct.campaign_id = ? AND t.status = 'failed' AND "
+        "t.attempts < ?");
     st.bind(1, c.id).bind(2, static_cast<std::int64_t>(max_attempts));
-    if (!st.step()) return {0, 0.0};
-    return {st.getInt(0), st.getDouble(1)};
+    if (!st.step()) return {};
+    return {st.getInt(0), st.getDouble(1), st.getDouble(2)};
 }
 
 // The particle-steps that the checkpoints of a campaign's unfinished tasks already hold, which a
@@ -458,7 +467,7 @@ void addStatusCommand(CLI::App& app) {
                           : where.threads > 0 ? where.threads
                                               : std::max(1u, std::thread::hardware_concurrency());
         const char* cores_from = *threads > 0        ? "--threads"
-                                 : where.threads > 0 ? "the threads of the process running them"
+                                 : where.threads > 0 ? "the threads of the processes running them"
                                                      : "this machine's";
         const std::map<std::string, LawRate> rates = lawRates(stores, machine);
         // Every campaign first (the fallback rate pools the finished tasks of each law).
@@ -478,13 +487,13 @@ void addStatusCommand(CLI::App& app) {
                 double largest_left = 0.0;
                 for (const StoredCampaign& c : stored)
                     if (c.name == s.name) {
-                        const auto [count, cost] = retriable(store, c);
-                        s.remaining_cost += cost;
-                        retry = count;
+                        const Retriable again = retriable(store, c);
+                        s.remaining_cost += again.cost;
+                        retry = again.count;
                         const OpenWork open = openWork(store, c);
                         s.remaining_cost =
                             std::max(0.0, s.remaining_cost - open.checkpointed_steps);
-                        largest_left = open.largest_left;
+                        largest_left = std::max(open.largest_left, again.largest);
                         for (std::int64_t id : open.checkpointed)
                             partial.insert({store.path().string(), id});
                     }
@@ -498,7 +507,8 @@ void addStatusCommand(CLI::App& app) {
         std::int64_t total_retry = 0;
         const std::size_t rows = all_rows.size();
         bool any_wall = false;
-        // After everything is read: a database damaged past its header fails before any output.
+        // After the table's data is read: a task table damaged past its header fails before any
+        // output (the process and error lists below are read as they are printed).
         std::printf("%-24s %8s %8s %8s %8s %14s %12s\n", "campaign", "pending", "running", "done",
                     "failed", "left (p-steps)", "ETA");
         double longest_lone = 0.0; // the longest single task left, on its own core

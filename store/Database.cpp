@@ -107,6 +107,10 @@ int Database::changes() const {
     return sqlite3_changes(m_db);
 }
 
+std::string Database::errorMessage() const {
+    return sqlite3_errmsg(m_db);
+}
+
 Statement::Statement(sqlite3* db, const std::string& sql) : m_db(db), m_sql(sql) {
     const char* tail = nullptr;
     const int rc =
@@ -168,10 +172,6 @@ bool Statement::step() {
     if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
         fail(m_db, rc, where + "the database is damaged");
     fail(m_db, rc, where + "executing '" + m_sql.substr(0, 60) + "'");
-}
-
-std::string Database::errorMessage() const {
-    return sqlite3_errmsg(m_db);
 }
 
 void Statement::run() {

@@ -27,8 +27,8 @@ std::vector<ListedTask> listTasks(const std::vector<std::filesystem::path>& data
         const std::string ensemble = store.schemaVersion() >= 2 ? "ensemble" : "'constant-volume'";
         auto st = store.database().prepare(
             "SELECT hash, law, n, eta, dt, " + ensemble +
-            ", nu, gamma, seed, status, EXISTS (SELECT 1 FROM campaign_tasks ct WHERE ct.task_id "
-            "= tasks.id) FROM tasks ORDER BY id");
+            ", nu, gamma, seed, status, id IN (SELECT task_id FROM campaign_tasks) FROM tasks "
+            "ORDER BY id");
         while (st.step()) {
             ListedTask t;
             t.hash = st.getText(0);
@@ -48,10 +48,8 @@ std::vector<ListedTask> listTasks(const std::vector<std::filesystem::path>& data
                 continue;
             }
             ListedTask& seen = out[it->second];
-            if (rank(t.status) > rank(seen.status))
-                seen.status = t.status, seen.in_campaign = t.in_campaign;
-            else if (t.status == seen.status)
-                seen.in_campaign = seen.in_campaign || t.in_campaign;
+            if (rank(t.status) > rank(seen.status)) seen.status = t.status;
+            seen.in_campaign = seen.in_campaign || t.in_campaign;
         }
     }
     return out;

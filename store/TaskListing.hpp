@@ -26,7 +26,8 @@ struct ListedTask {
 
 // Every task of the databases (each opened read-only and read once), in campaigns or not. A task
 // found in several is listed once, as done if any copy is done, else running if any copy runs,
-// and in a campaign if any copy of that status is.
+// and in a campaign if any copy is (a stale 'running' copy outside every campaign does not hide
+// a pending one that a campaign will run).
 std::vector<ListedTask> listTasks(const std::vector<std::filesystem::path>& databases);
 
 } // namespace jamsweep

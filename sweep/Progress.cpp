@@ -146,7 +146,9 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
         const double cost = (*m_tasks)[i].spec.cost;
         running_here += cost * std::max(0.0, fraction - std::max(0.0, m_baseline[i]));
         running_left += cost * (1.0 - fraction);
-        largest_left = std::max(largest_left, cost * (1.0 - fraction));
+        // Only once it has reported its strain: before that, a task resumed from a checkpoint
+        // would count whole.
+        if (m_baseline[i] >= 0.0) largest_left = std::max(largest_left, cost * (1.0 - fraction));
         if (shown++ < 4) {
             char buf[48];
             std::snprintf(buf, sizeof buf, " %.2f/%.3g", done, total);
@@ -156,13 +158,13 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
     // A waiting task counts whole, even if it holds a checkpoint: slightly pessimistic.
     double waiting = 0.0;
     for (std::size_t i = 0; i < m_state.size(); ++i)
-        if (m_state[i] == 0)
-            waiting += (*m_tasks)[i].spec.cost,
-                largest_left = std::max(largest_left, (*m_tasks)[i].spec.cost);
+        if (m_state[i] == 0) waiting += (*m_tasks)[i].spec.cost;
     const double elapsed = std::chrono::duration<double>(now - m_start).count();
     const double here = m_done_cost + running_here;
-    // The work left at this process's pace, but no sooner than the largest task left alone on
-    // one slot, at the pace of a slot (the last long task of a sweep runs on one core).
+    // The work left at this process's pace, but no sooner than the largest running task's rest
+    // alone on one slot, at the pace of a slot (the last long task of a sweep runs on one core;
+    // alone it may run faster than under full load, on SMT cores say, so this errs long). Waiting
+    // tasks are left out of it: one may hold a checkpoint this object cannot see.
     const double eta =
         here > 0 && m_slot_s > 0
             ? std::max(elapsed * (waiting + running_left) / here, largest_left * m_slot_s / here)

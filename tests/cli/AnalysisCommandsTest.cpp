@@ -200,7 +200,7 @@ TEST(FitCommand, WithoutNuCTheTextStillGivesTheEnergyExponentAndThePrecision) {
     EXPECT_EQ(o.out.find("paper ~0.9"), std::string::npos) << o.out;
     EXPECT_NE(o.out.find("0 of 99 state points above 3%"), std::string::npos) << o.out;
     // Which points: every Gamma of every nu, whatever the window.
-    EXPECT_NE(o.out.find("(99 points at nu = every nu and every Gamma, 1e-05 to 0.1: the window "
+    EXPECT_NE(o.out.find("(99 points at every nu and every Gamma, 1e-05 to 0.1: the window "
                          "is for nu_c and the exponents)"),
               std::string::npos)
         << o.out;
@@ -230,7 +230,9 @@ TEST(InvertCommand, ReportsOutOfRangePointsAndFitsPhi) {
         const Outcome wide = runJamsweep("invert --db " + syntheticDatabase().string() + " --pi " +
                                          p + " --i-min 1e-6 --i-max 10 --format json");
         ASSERT_EQ(wide.exit_code, 0) << wide.out;
-        fit = wide.out.substr(wide.out.find("\"phi_fits\": ["));
+        const auto at = wide.out.find("\"phi_fits\": [");
+        ASSERT_NE(at, std::string::npos) << wide.out;
+        fit = wide.out.substr(at);
         pi = p;
         if (jsonNumber(fit, "points") >= 3) break;
     }
@@ -601,7 +603,8 @@ TEST(AnalysisCommands, ACampaignFileWithDbReadsItsCampaignInThatDatabase) {
         {"fit " + file + " " + (d / "tiny-pressure.toml").string() + " --db " + mixed,
          "give one campaign file"},
         {"fit " + file + " --db " + mixed + " --campaign tiny-pressure",
-         "tiny-pressure is not the campaign of"}};
+         "tiny-pressure is not the campaign of"},
+        {"fit " + file + " " + mixed + " --db " + mixed, "reads that campaign from the --db"}};
     for (const auto& [args, message] : bad) {
         const Outcome o = runJamsweep(args);
         EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;

@@ -750,9 +750,27 @@ TEST(StatusCommand, NoTaskSpreadsOverTwoCoresAndTheCoresAreThoseOfTheRunningProc
     const Outcome three = sh("status " + a);
     EXPECT_TRUE(std::regex_search(three.out, row("small", left, hours(std::max(sum / 3, largest)))))
         << three.out;
-    EXPECT_NE(three.out.find("on 3 cores (the threads of the process running them)"),
+    EXPECT_NE(three.out.find("on 3 cores (the threads of the processes running them)"),
               std::string::npos)
         << three.out;
+    // The same process in b too (one process runs both databases: counted once), and another
+    // running b with 2 threads: 5 cores.
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "b.sqlite");
+        const std::string beat = jamsweep::utcNow();
+        store.database().exec(
+            "INSERT INTO processes(host, pid, code_version, threads, command, started_at, "
+            "last_seen_at, machine) VALUES ('h', 3, 'v', 3, 'run', '2026-09-01T00:00:00Z', '" +
+            beat + "', 'Fast CPU, 8 CPUs'), ('h', 4, 'v', 2, 'run', '2026-09-01T00:00:00Z', '" +
+            beat + "', 'Fast CPU, 8 CPUs')");
+    }
+    const Outcome five = sh("status " + a + " " + b);
+    EXPECT_NE(five.out.find("on 5 cores (the threads of the processes running them)"),
+              std::string::npos)
+        << five.out;
+    EXPECT_TRUE(
+        std::regex_search(five.out, row("total", both, hours(std::max(2 * sum / 5, largest)))))
+        << five.out;
 }
 
 TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {

@@ -584,6 +584,15 @@ TEST(TaskListing, ReadsAVersion1DatabaseAndCountsATaskInTwoDatabasesOnce) {
     EXPECT_FALSE(listTasks({dir / "a.sqlite"})[1].in_campaign);
     EXPECT_TRUE(listTasks({dir / "a.sqlite"})[0].in_campaign);
     EXPECT_TRUE(listTasks({dir / "a.sqlite", dir / "b.sqlite"})[1].in_campaign);
+    // A stale 'running' copy outside every campaign does not hide b's pending one in a campaign.
+    {
+        ResultStore a = ResultStore::openForWriting(dir / "a.sqlite");
+        a.database().exec("UPDATE tasks SET status = 'running' WHERE id != " +
+                          std::to_string(first));
+    }
+    const std::vector<ListedTask> stale = listTasks({dir / "a.sqlite", dir / "b.sqlite"});
+    EXPECT_EQ(stale[1].status, TaskStatus::Running);
+    EXPECT_TRUE(stale[1].in_campaign);
 }
 
 namespace {

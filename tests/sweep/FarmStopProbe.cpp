@@ -63,7 +63,9 @@ int worker(bool stop_here) {
     std::atomic<bool> stop{stop_here};
     FarmOptions fo;
     fo.threads = 1;
-    fo.heartbeat_interval_s = 0.2;
+    // Longer than the probe: a heartbeat saying "stopping" that reached rank 0 before it handed
+    // out the first task (a slow start of rank 0) would leave nothing to give back.
+    fo.heartbeat_interval_s = 60.0;
     fo.stop = &stop;
     std::printf("ran %d\n", serveFarm(fo));
     return 0;

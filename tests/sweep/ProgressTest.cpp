@@ -99,14 +99,13 @@ TEST(Progress, AResumedTaskThatEndsBeforeAnyTickCountsOnlyWhatWasRunHere) {
     std::fclose(f);
 }
 
-// A task runs on one slot: with a large task still waiting, the ETA is at least that task's time
-// at the pace of one slot, not the work left spread over both (which would be about half).
+// A task runs on one slot: with a large task running beside a small one, the ETA is at least the
+// large task's rest at the pace of one slot, not the work left spread over both slots.
 TEST(Progress, TheEtaIsNoShorterThanTheLargestTaskLeftOnOneSlot) {
     std::FILE* f = std::tmpfile();
     ASSERT_NE(f, nullptr);
     std::vector<TaskRow> tasks = twoTasks();
-    tasks.push_back(tasks[0]);
-    tasks[2].spec.cost = 10e9; // ten times the others, waiting
+    tasks[0].spec.cost = 10e9; // ten times the other
     std::vector<std::atomic<double>> strain(tasks.size());
     Progress p(f, /*live=*/false, /*log_interval_s=*/0.0);
     const auto t0 = std::chrono::steady_clock::now();
@@ -116,18 +115,19 @@ TEST(Progress, TheEtaIsNoShorterThanTheLargestTaskLeftOnOneSlot) {
     strain[0] = strain[1] = 1e-9; // first seen fresh (the first strain a task reports is its start)
     p.tick(strain);
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-    strain[0] = strain[1] = 5.0; // both half done: 1e9 of work in t >= 1 s on two slots
+    // In t >= 1 s: 5% of the large task and half of the small one, 0.5e9 each, on two slots.
+    strain[0] = 0.5, strain[1] = 5.0;
     p.tick(strain);
     const double t_max =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string line = lastLine(written(f));
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(line, m, std::regex("ETA ([0-9]+)s$"))) << line;
-    const double eta = std::stod(m[1]);
-    // One slot does 0.5e9 in t: the large task takes 20 t. Spread over both, the 11e9 left would
-    // take 11 t.
-    EXPECT_GE(eta, 20 * 1.0 - 1) << line;
-    EXPECT_LE(eta, 20 * t_max + 1) << line;
-    EXPECT_GT(20 * 1.0 - 1, 11 * t_max) << "too slow a machine to tell the two apart";
     std::fclose(f);
+    if (19 * 1.0 - 1 <= 10 * t_max) GTEST_SKIP() << "too slow a machine to tell the two apart";
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(line, m, std::regex("ETA (([0-9]+)m)?([0-9]+)s$"))) << line;
+    const double eta = (m[2].matched ? 60 * std::stod(m[2]) : 0.0) + std::stod(m[3]);
+    // One slot does 0.5e9 in t: the large task's 9.5e9 left take 19 t. Spread over both slots,
+    // the 10e9 left would take 10 t.
+    EXPECT_GE(eta, 19 * 1.0 - 1) << line;
+    EXPECT_LE(eta, 19 * t_max + 1) << line;
 }
