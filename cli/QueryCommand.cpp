@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -59,11 +60,25 @@ std::string text(const Cell& c, bool full_precision) {
     }
 }
 
+// A blob as SQLite writes one, X'0AFF': its bytes may hold NULs and need not be text.
+std::string blobLiteral(const std::string& bytes) {
+    static const char* hex = "0123456789ABCDEF";
+    std::string out = "X'";
+    for (unsigned char c : bytes)
+        out += hex[c >> 4], out += hex[c & 15];
+    return out + "'";
+}
+
 void print(sql::Statement& st, const std::string& format) {
     const int ncol = st.columnCount();
     std::vector<std::string> names;
     for (int i = 0; i < ncol; ++i)
         names.push_back(st.columnName(i));
+    // JSON keys must differ (a reader keeps one of two alike): the second "a" is "a_2".
+    std::vector<std::string> keys = names;
+    for (int i = 0; i < ncol; ++i)
+        for (int k = 2; std::count(keys.begin(), keys.begin() + i, keys[i]) > 0; ++k)
+            keys[i] = names[i] + "_" + std::to_string(k);
     std::vector<std::vector<Cell>> rows;
     while (st.step()) {
         std::vector<Cell> row(ncol);
@@ -73,6 +88,8 @@ void print(sql::Statement& st, const std::string& format) {
                 row[i].d = st.getDouble(i);
             else if (row[i].type == SQLITE_INTEGER)
                 row[i].i = st.getInt(i);
+            else if (row[i].type == SQLITE_BLOB)
+                row[i].s = blobLiteral(st.getBlob(i));
             else if (row[i].type != SQLITE_NULL)
                 row[i].s = st.getText(i);
         }
@@ -94,13 +111,13 @@ void print(sql::Statement& st, const std::string& format) {
             for (int i = 0; i < ncol; ++i) {
                 const Cell& c = rows[r][i];
                 if (c.type == SQLITE_FLOAT)
-                    j.add(names[i], c.d);
+                    j.add(keys[i], c.d);
                 else if (c.type == SQLITE_INTEGER)
-                    j.addInteger(names[i], c.i);
+                    j.addInteger(keys[i], c.i);
                 else if (c.type == SQLITE_NULL)
-                    j.addNull(names[i]);
+                    j.addNull(keys[i]);
                 else
-                    j.add(names[i], c.s);
+                    j.add(keys[i], c.s);
             }
             std::printf("%s\n%s", r ? "," : "", j.str().c_str());
         }

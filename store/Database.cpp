@@ -210,6 +210,12 @@ std::string Statement::getText(int i) const {
     const auto* p = sqlite3_column_text(m_stmt, i);
     return p ? std::string(reinterpret_cast<const char*>(p)) : std::string();
 }
+std::string Statement::getBlob(int i) const {
+    const void* p = sqlite3_column_blob(m_stmt, i);
+    const int n = sqlite3_column_bytes(m_stmt, i);
+    return p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(n))
+             : std::string();
+}
 
 Transaction::Transaction(Database& db) : m_db(db) {
     m_db.exec("BEGIN IMMEDIATE");

@@ -78,6 +78,7 @@ public:
     double getDouble(int i) const;
     std::int64_t getInt(int i) const;
     std::string getText(int i) const;
+    std::string getBlob(int i) const; // the bytes, NULs included
 
 private:
     sqlite3* m_db = nullptr;

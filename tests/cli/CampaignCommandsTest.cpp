@@ -336,6 +336,11 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
             .out,
         "n\n4\n");
     EXPECT_EQ(fs::last_write_time(db), before);
+    // A blob as SQLite's literal (its NUL kept), and two columns of one name as two JSON keys.
+    EXPECT_EQ(sh("query " + db.string() + " --format csv --sql \"SELECT X'00FF' AS b\"").out,
+              "b\nX'00FF'\n");
+    EXPECT_EQ(sh("query " + db.string() + " --format json --sql \"SELECT 1 AS a, 2 AS a\"").out,
+              "[\n{\"a\": 1, \"a_2\": 2}\n]\n");
     // SQL that does not prepare is bad input (exit 2), in SQLite's words.
     const Outcome typo = sh("query " + db.string() + " --sql \"SELEC 1\"");
     EXPECT_EQ(typo.exit_code, 2) << typo.out;
