@@ -124,6 +124,8 @@ if ((done_count == 0)); then
   exit 0
 fi
 "$j" report "${dbs[@]}" --out docs/results
+# The README's table of the paper against jamsweep is the report's, copied (a ctest checks it).
+python3 scripts/readme-table.py --write
 # The inversion's interpolation checked by leaving grid nodes out (reads the report's CSVs).
 if [[ -e docs/results/linear-direct.csv ]]; then
   loo=(bench/inversion_leave_one_out.py --flow docs/results/linear-flow-curves.csv

@@ -80,6 +80,9 @@ endif()
 # installs it.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
+    # The README's table of the paper against jamsweep is docs/results/report.md's, copied.
+    add_test(NAME docs.ReadmeTableIsTheReports
+        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/readme-table.py --check)
     # The arithmetic of the result-check scripts in bench/ against closed forms.
     add_test(NAME bench.EnsembleShift
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/ensemble_shift_test.py)
