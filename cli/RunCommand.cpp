@@ -245,7 +245,8 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     info.host = hostName();
     info.code_version = JAMSWEEP_VERSION;
     info.pid = static_cast<std::int64_t>(getpid());
-    // Under MPI without --threads each worker rank uses its own node's cores: 0 says so.
+    // Under MPI without --threads each worker rank uses its own node's cores: 0 says so until the
+    // workers' hellos give the job's task slots (slots_known below).
     info.threads = opt.threads > 0 ? opt.threads
                    : opt.mpi       ? 0
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -279,6 +280,12 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
         for (auto& d : dbs)
             if (d->process) d->process->beat();
     };
+    // Under MPI the row starts with the --threads of a worker (or 0): the job's slots replace it.
+    if (opt.mpi)
+        so.slots_known = [&dbs](int slots) {
+            for (auto& d : dbs)
+                if (d->process) d->process->setThreads(slots);
+        };
     const SweepReport r = sweep(std::move(sources), so);
     std::printf("sweep efficiency %.3f (busy %.1f core-s / (%d %s x %.1f s wall))\n",
                 r.efficiency(), r.busy_s, r.threads, opt.mpi ? "worker threads" : "threads",

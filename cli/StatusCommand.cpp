@@ -78,10 +78,12 @@ RateMachine rateMachine(std::vector<ResultStore>& stores) {
         if (store.schemaVersion() < 4) continue;
         for (const ProcessEntry& p : listProcesses(store)) {
             const std::optional<std::int64_t> beat = parseUtc(p.last_seen_at);
-            if (p.ended_at || !p.machine || p.machine->empty() || !beat || !now ||
-                *now - *beat > 300 || p.command.find("--mpi") != std::string::npos)
-                continue;
+            if (p.ended_at || !beat || !now || *now - *beat > 300) continue;
+            // An MPI job's row holds its task slots (once its workers said hello), but names only
+            // rank 0's machine: its threads count, its machine does not set the rate.
             if (live.emplace(p.host, p.pid, p.started_at).second) r.threads += p.threads;
+            if (!p.machine || p.machine->empty() || p.command.find("--mpi") != std::string::npos)
+                continue;
             if (p.last_seen_at > seen) seen = p.last_seen_at, r.machine = *p.machine;
         }
     }

@@ -59,6 +59,12 @@ void ProcessRecord::beat() {
     up.bind(1, utcNow()).bind(2, m_id).run();
 }
 
+void ProcessRecord::setThreads(int threads) {
+    if (!m_open) return;
+    auto up = m_store.database().prepare("UPDATE processes SET threads = ? WHERE id = ?");
+    up.bind(1, static_cast<std::int64_t>(threads)).bind(2, m_id).run();
+}
+
 void ProcessRecord::finish(ProcessOutcome outcome) {
     if (!m_open) return;
     m_open = false;

@@ -37,6 +37,8 @@ public:
 
     // Advances last_seen_at, at most once per heartbeat interval.
     void beat();
+    // The task slots, once known: an MPI job learns them from its workers' hellos.
+    void setThreads(int threads);
     void finish(ProcessOutcome outcome);
     std::int64_t id() const noexcept { return m_id; }
 

@@ -285,6 +285,7 @@ SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOp
             pause();
     }
     if (opt.progress) opt.progress->begin(tasks, slots(), labels);
+    if (opt.slots_known) opt.slots_known(slots());
 
     for (;;) {
         bool busy = false;

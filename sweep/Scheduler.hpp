@@ -26,6 +26,9 @@ struct SweepOptions {
     // Called from the writer's loop while tasks run (ProcessRecord::beat, which limits its own
     // rate): a process killed mid-sweep is then known to have run until its last beat.
     std::function<void()> heartbeat;
+    // Called once the sweep knows its task slots, before the first task: under MPI only after
+    // the workers' hellos (so the processes table can record the job's slots, not 0).
+    std::function<void(int)> slots_known;
 };
 
 // One database's part of a sweep: its open tasks (each once), where their results go.

@@ -214,11 +214,12 @@ TEST(MpiFarm, MatchesTheRunWithoutMpiBitForBit) {
     // A rerun of the finished campaign under MPI runs nothing and changes nothing.
     ASSERT_EQ(waitExit(spawnMpi(mpi)), 0) << slurp(mpi / "log.txt");
     EXPECT_EQ(count(mpi / "mpi-small.sqlite", "attempts = 1"), 8);
-    // Rank 0 recorded the job as one process, with the ranks it had (the rerun, which had nothing
-    // to do, wrote no row).
+    // Rank 0 recorded the job as one process, with the ranks it had and the task slots of its
+    // two one-thread workers, 2, which status's ETA takes (the rerun, which had nothing to do,
+    // wrote no row).
     ResultStore store = ResultStore::openForReading(mpi / "mpi-small.sqlite");
     EXPECT_EQ(store.database().queryInt(
-                  "SELECT count(*) FROM processes WHERE outcome = 'finished' AND threads = 1 AND "
+                  "SELECT count(*) FROM processes WHERE outcome = 'finished' AND threads = 2 AND "
                   "command LIKE 'jamsweep run %c.toml --mpi --threads 1 (3 ranks)'"),
               1);
     EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM processes"), 1);
