@@ -117,15 +117,20 @@ RelaxationReport fire(const Law& law, ParticleState& s, const LeesEdwardsBox& bo
     }
     ContactSums sums;
     computeContactForces<Law, true>(law, s, box, list, &sums);
-    // Largest overlap, from a fresh pass over the list.
+    // Largest overlap, from a fresh pass over the list: the pairs inside the box and those that
+    // touch through a face (a contact is closer than half the box, so its nearest image is the
+    // one it touches through).
+    const auto overlap = [&](std::size_t i, std::size_t j) {
+        double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j], dvx = 0.0;
+        box.minimumImage(dx, dy, dz, dvx);
+        const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+        report.max_overlap = std::max(report.max_overlap, delta);
+    };
     for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t k = list.start()[i]; k < list.start()[i + 1]; ++k) {
-            const std::uint32_t j = list.neighbours()[k];
-            double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j], dvx = 0.0;
-            box.minimumImage(dx, dy, dz, dvx);
-            const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-            report.max_overlap = std::max(report.max_overlap, delta);
-        }
+        for (std::uint32_t k = list.start()[i]; k < list.start()[i + 1]; ++k)
+            overlap(i, list.neighbours()[k]);
+    for (const ImagePair& p : list.imagePairs())
+        overlap(p.i, p.j);
     wrapAll(s, box);
     std::fill(s.vx.begin(), s.vx.end(), 0.0);
     std::fill(s.vy.begin(), s.vy.end(), 0.0);
