@@ -73,12 +73,16 @@ GnuplotProbe findGnuplot(const std::string& program) {
                         " not found on PATH; apt-get install gnuplot-nox)";
         return probe;
     }
+    // The error_code overloads throughout: a filesystem_error would reach the CLI as an internal
+    // error; without a temporary directory the probe's log goes to /tmp.
+    std::error_code ec;
+    std::filesystem::path tmp = std::filesystem::temp_directory_path(ec);
+    if (ec) tmp = "/tmp";
     const std::filesystem::path log =
-        std::filesystem::temp_directory_path() /
-        ("jamsweep-gnuplot-probe-" + std::to_string(::getpid()) + ".log");
+        tmp / ("jamsweep-gnuplot-probe-" + std::to_string(::getpid()) + ".log");
     const int rc = spawn({found->string(), "-e", "set terminal pngcairo"}, log);
     const std::string out = readAll(log);
-    std::filesystem::remove(log);
+    std::filesystem::remove(log, ec);
     if (rc != 0) {
         probe.problem = found->string() + " cannot draw PNG (set terminal pngcairo failed: " +
                         out.substr(0, out.find('\n')) + ")";
@@ -89,7 +93,11 @@ GnuplotProbe findGnuplot(const std::string& program) {
 }
 
 void runGnuplot(const std::filesystem::path& program, const std::filesystem::path& script) {
-    const std::filesystem::path abs = std::filesystem::absolute(script);
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(script, ec);
+    if (ec)
+        throw Error(ErrorCode::Storage,
+                    script.string() + ": cannot make the path absolute (" + ec.message() + ")");
     const std::filesystem::path log = abs.string() + ".log";
     // gnuplot changes into the script's directory itself, so the script names its files plainly.
     std::string dir;
@@ -104,12 +112,11 @@ void runGnuplot(const std::filesystem::path& program, const std::filesystem::pat
             first.pop_back();
         const auto nl = first.rfind('\n');
         if (nl != std::string::npos) first = first.substr(nl + 1);
-        std::error_code ec;
         std::filesystem::remove(log, ec);
         throw Error(ErrorCode::RunFailed,
                     "gnuplot failed on " + abs.filename().string() + ": " + first);
     }
-    std::filesystem::remove(log);
+    std::filesystem::remove(log, ec);
 }
 
 } // namespace jamsweep::analysis

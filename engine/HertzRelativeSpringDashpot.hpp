@@ -1,6 +1,9 @@
 #pragma once
 // Hertzian contact on the relative overlap (the paper's Fig. 6 model, stiffness k'):
 //   F_n = k' (delta / (r_i + r_j))^{3/2} - eta v_n     [k']
+//   delta = r_i + r_j - |r_ij| > 0   overlap            [a]
+//   v_n = (v_i - v_j) . n, n = r_ij/|r_ij|             [sqrt(k' a / m)], negative when
+//                                                        approaching
 // which is the paper's k'(1 - |r_ij|/(r_i + r_j))^{3/2}.
 // Units m = k' = a = 1: the damping input eta sqrt(a)/sqrt(k' m) is eta itself.
 #include <cmath>
@@ -25,7 +28,7 @@ public:
         const double rel = delta / rsum;
         return m_k * rel * std::sqrt(rel);
     }
-    // E = (2/5) k' rsum (delta/rsum)^{5/2}
+    // E = (2/5) k' rsum (delta/rsum)^{5/2}   [k' a]
     double elasticEnergy(double delta, double rsum) const noexcept {
         const double rel = delta / rsum;
         return 0.4 * m_k * rsum * rel * rel * std::sqrt(rel);

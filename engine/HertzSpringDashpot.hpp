@@ -2,6 +2,8 @@
 // Hertzian normal contact with a constant dashpot (the paper's Figs 7-8, stiffness k'').
 //   F_n = k'' delta^{3/2} - eta v_n                [k'' a^{3/2}]
 //   delta = r_i + r_j - |r_ij| > 0   overlap       [a]
+//   v_n = (v_i - v_j) . n, n = r_ij/|r_ij|         [a sqrt(k'' sqrt(a) / m)], negative
+//                                                   when approaching
 // Units m = k'' = a = 1: the damping input eta/sqrt(k'' m sqrt(a)) is eta itself, and shear rate
 // and stresses are the paper's Gamma' = gamma sqrt(m/(k'' sqrt a)), Sigma' = sigma sqrt(a)/k''.
 #include <cmath>
@@ -23,7 +25,7 @@ public:
     double elasticForce(double delta, double /*rsum*/) const noexcept {
         return m_k * delta * std::sqrt(delta);
     }
-    // E = (2/5) k'' delta^{5/2}
+    // E = (2/5) k'' delta^{5/2}   [k'' a^{5/2}]
     double elasticEnergy(double delta, double /*rsum*/) const noexcept {
         return 0.4 * m_k * delta * delta * std::sqrt(delta);
     }

@@ -5,6 +5,7 @@
 //   v_n = (v_i - v_j) . n, n = r_ij/|r_ij|         [a sqrt(k/m)], negative when approaching
 // Units m = k = a = 1, so the damping input eta/sqrt(k m) is eta itself.
 #include <cmath>
+#include <numbers>
 
 namespace jamsweep {
 
@@ -30,7 +31,7 @@ public:
     // (maxResolvedTimeStep), so this is the time the step must resolve.
     double contactTime(double /*impact_speed*/, double /*rsum*/) const noexcept {
         const double m_eff = 0.5;
-        return M_PI * std::sqrt(m_eff / m_k);
+        return std::numbers::pi * std::sqrt(m_eff / m_k);
     }
 
 private:

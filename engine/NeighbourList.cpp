@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "engine/Error.hpp"
 
 namespace jamsweep {
 
@@ -19,7 +22,10 @@ struct CellGrid {
     // builds); the cell is that of the wrapped position, which across z shifts x by the offset.
     std::uint32_t cellOf(const ParticleState& s, std::size_t i, const LeesEdwardsBox& box) const {
         double x = s.x[i], y = s.y[i], z = s.z[i], vx = 0.0;
-        box.wrap(x, y, z, vx);
+        // More than a box length out: clamped into a wrong cell, its contacts would be missed.
+        if (!box.wrap(x, y, z, vx))
+            throw Error(ErrorCode::Internal, "neighbour list: particle " + std::to_string(i) +
+                                                 " is more than a box length outside the box");
         return index(std::clamp(static_cast<int>(x / wx), 0, nx - 1),
                      std::clamp(static_cast<int>(y / wy), 0, ny - 1),
                      std::clamp(static_cast<int>(z / wz), 0, nz - 1));

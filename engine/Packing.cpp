@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "engine/ContactForces.hpp"
+#include "engine/Error.hpp"
 #include "engine/NeighbourList.hpp"
 #include "engine/Random.hpp"
 
@@ -41,9 +43,12 @@ LeesEdwardsBox placeRandomly(ParticleState& s, std::size_t n, double nu, std::ui
 
 namespace {
 
+// The relaxation caps each step, so a particle more than a box length out means a broken state.
 void wrapAll(ParticleState& s, const LeesEdwardsBox& box) {
     for (std::size_t i = 0; i < s.size(); ++i)
-        box.wrap(s.x[i], s.y[i], s.z[i], s.vx[i]);
+        if (!box.wrap(s.x[i], s.y[i], s.z[i], s.vx[i]))
+            throw Error(ErrorCode::Internal, "preparation: particle " + std::to_string(i) +
+                                                 " is more than a box length outside the box");
 }
 
 template <class Law>

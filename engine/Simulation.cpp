@@ -324,7 +324,11 @@ void Simulation::advanceWith(const Law& law, std::uint64_t steps, const SampleSi
                            m_step + 1);
             for (std::size_t i = 0; i < n; ++i) {
                 const double before = vx[i];
-                m_box.wrap(x[i], y[i], z[i], vx[i]);
+                // The skin bounds a move between builds: a box length means a blow-up.
+                if (!m_box.wrap(x[i], y[i], z[i], vx[i]))
+                    blewUp("particle " + std::to_string(i) +
+                               " moved more than a box length since the last list build",
+                           m_step + 1);
                 ux[i] += vx[i] - before; // the Lees-Edwards velocity jump, if it crossed z
             }
             reorder();
