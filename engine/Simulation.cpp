@@ -58,6 +58,44 @@ Simulation::Simulation(const SimulationConfig& config, ParticleState state, Lees
         m_law);
 }
 
+namespace {
+
+// A checkpoint that reads but does not hold a consistent state (a damaged file, a file of another
+// build's layout) must be refused here: the pair loop indexes the arrays by the list without
+// checks, and out-of-range indices there would be undefined behaviour, not an error.
+void validateSnapshot(const SimulationSnapshot& snap) {
+    const ParticleState& st = snap.state;
+    const std::size_t n = st.size();
+    const auto bad = [](const std::string& what) {
+        throw Error(ErrorCode::Storage, "the checkpoint is inconsistent: " + what);
+    };
+    for (const auto* v : {&st.y, &st.z, &st.vx, &st.vy, &st.vz, &st.radius})
+        if (v->size() != n) bad("its particle arrays differ in length");
+    if (!st.fx.empty() && (st.fx.size() != n || st.fy.size() != n || st.fz.size() != n))
+        bad("its force arrays differ in length");
+    if (st.id.size() != n) bad("its particle ids are not one per particle");
+    std::vector<bool> seen(n, false);
+    for (std::uint32_t k : st.id) {
+        if (k >= n || seen[k]) bad("its particle ids are not a permutation of 0 .. N-1");
+        seen[k] = true;
+    }
+    const auto& start = snap.list_start;
+    if (start.empty() || start.front() != 0 || start.back() != snap.list_neighbours.size())
+        bad("its neighbour list's offsets do not span its neighbours");
+    for (std::size_t i = 0; i + 1 < start.size(); ++i)
+        if (start[i] > start[i + 1]) bad("its neighbour list's offsets decrease");
+    for (std::uint32_t j : snap.list_neighbours)
+        if (j >= n) bad("a neighbour index is out of range");
+    if (snap.list_image_pairs.size() % 3 != 0) bad("its image pairs are not triples");
+    for (std::size_t k = 0; k < snap.list_image_pairs.size(); k += 3)
+        if (snap.list_image_pairs[k] >= n || snap.list_image_pairs[k + 1] >= n)
+            bad("an image pair's index is out of range");
+    for (double r : st.radius)
+        if (!(r > 0.0 && std::isfinite(r))) bad("a radius is not a positive number");
+}
+
+} // namespace
+
 Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot& snap)
     : m_config(config), m_law(makeContactLaw(config.law, config.eta)), m_state(snap.state),
       m_box(snap.lx, snap.ly, snap.lz, config.shear_rate) {
@@ -66,6 +104,7 @@ Simulation::Simulation(const SimulationConfig& config, const SimulationSnapshot&
     if (n != config.n || snap.disp_x.size() != n || snap.disp_y.size() != n ||
         snap.disp_z.size() != n || snap.list_start.size() != n + 1)
         throw Error(ErrorCode::Storage, "the checkpoint does not match the task (particle count)");
+    validateSnapshot(snap);
     startShear();
     m_box.setOffset(snap.offset);
     m_step = snap.step;

@@ -81,3 +81,42 @@ TEST(Determinism, ASnapshotOfAnotherSizeIsRefused) {
     other.n = 512;
     EXPECT_THROW(Simulation(other, snap), Error);
 }
+
+// A checkpoint that reads but is inconsistent (a damaged file) is refused with a storage error
+// before the pair loop could index out of range: each edit below would otherwise be undefined
+// behaviour. The unedited snapshot is taken.
+TEST(Determinism, AnInconsistentSnapshotIsRefusedNotRun) {
+    const SimulationConfig c = smallRun(8);
+    Simulation a(c);
+    a.advance(50);
+    const SimulationSnapshot good = a.snapshot();
+    ASSERT_NO_THROW(Simulation(c, good));
+    ASSERT_FALSE(good.list_neighbours.empty());
+    ASSERT_FALSE(good.list_image_pairs.empty()) << "a box of 256 has pairs through its faces";
+    using Edit = void (*)(SimulationSnapshot&);
+    const std::pair<const char*, Edit> edits[] = {
+        {"a neighbour index out of range",
+         [](SimulationSnapshot& s) {
+             s.list_neighbours[0] = static_cast<std::uint32_t>(s.state.size());
+         }},
+        {"offsets that decrease",
+         [](SimulationSnapshot& s) { s.list_start[1] = s.list_start[2] + 1; }},
+        {"offsets that do not end at the neighbours",
+         [](SimulationSnapshot& s) { s.list_start.back() += 1; }},
+        {"an image pair out of range",
+         [](SimulationSnapshot& s) { s.list_image_pairs[1] = 1u << 30; }},
+        {"image pairs not triples", [](SimulationSnapshot& s) { s.list_image_pairs.push_back(0); }},
+        {"ids not a permutation", [](SimulationSnapshot& s) { s.state.id[1] = s.state.id[0]; }},
+        {"a short radius array", [](SimulationSnapshot& s) { s.state.radius.pop_back(); }},
+    };
+    for (const auto& [what, edit] : edits) {
+        SimulationSnapshot bad = good;
+        edit(bad);
+        try {
+            Simulation s(c, bad);
+            ADD_FAILURE() << what << ": taken";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::Storage) << what << ": " << e.what();
+        }
+    }
+}
