@@ -1,6 +1,8 @@
 #include "cli/SlurmCommand.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -24,6 +26,7 @@ struct SlurmOptions {
     std::string time = "24:00:00", partition, account, output;
     int nodes = 1, threads = 0;
     std::string order; // passed on to run when set
+    std::string db;    // passed on to run when set: the campaigns' database
 };
 
 // Quoted for bash: single quotes, with any single quote spelled '\'' (always, in the script: its
@@ -97,8 +100,11 @@ void writeReplacing(const std::filesystem::path& script, const std::string& text
     }
     if (fs::exists(fs::symlink_status(partial, ec))) fail(partial.string() + " is in the way");
     {
+        errno = 0;
         std::ofstream out(partial);
-        if (!out) fail("cannot create " + partial.string());
+        if (!out)
+            fail("cannot create " + partial.string() +
+                 (errno ? ": " + std::string(std::strerror(errno)) : std::string()));
         out << text;
         out.close();
         if (out.fail()) {
@@ -161,6 +167,7 @@ std::string sbatchScript(const SlurmOptions& o, const std::vector<Campaign>& cs,
     for (const std::filesystem::path& campaign : campaigns)
         s += " " + quoted(campaign.string());
     s += " --mpi";
+    if (!o.db.empty()) s += " --db " + quoted(o.db);
     if (o.threads > 0) s += " --threads " + std::to_string(o.threads);
     if (!o.order.empty()) s += " --order " + o.order;
     s += "\n";
@@ -188,12 +195,35 @@ void addSlurmCommand(CLI::App& app) {
         ->check(CLI::IsMember({"longest-first", "shortest-first"}));
     cmd->add_option("--output", o->output,
                     "Script to write (default: <first campaign's name>.sbatch beside its file)");
-    cmd->callback([o]() {
-        if (!std::regex_match(o->time, std::regex(R"((\d+-)?\d{1,3}:[0-5]\d:[0-5]\d)")))
+    cmd->add_option("--db", o->db,
+                    "Passed to run: the campaigns' database (on a file system whose locks do not "
+                    "work, one that has; docs/cluster.md)");
+    cmd->callback([o, cmd]() {
+        std::smatch t;
+        if (!std::regex_match(o->time, t,
+                              std::regex(R"((?:(\d+)-)?(\d{1,3}):([0-5]\d):([0-5]\d))")))
             throwInvalid("--time: expected [D-]HH:MM:SS, got '" + o->time + "'");
-        const std::regex plain(R"([A-Za-z0-9_.-]*)");
-        if (!std::regex_match(o->partition, plain)) throwInvalid("--partition: not a name");
-        if (!std::regex_match(o->account, plain)) throwInvalid("--account: not a name");
+        const long limit_s = (t[1].matched ? std::stol(t[1]) * 86400 : 0) + std::stol(t[2]) * 3600 +
+                             std::stol(t[3]) * 60 + std::stol(t[4]);
+        // 0 is Slurm's "the partition's limit"; a limit within the 2 minutes the script keeps for
+        // checkpointing (--signal=TERM@120) would stop the job before a task could start.
+        if (limit_s > 0 && limit_s <= 120)
+            throwInvalid("--time " + o->time +
+                         ": within the 2 minutes before the limit that the "
+                         "script keeps for checkpointing; give a longer one (or 00:00:00 for the "
+                         "partition's limit)");
+        // Slurm takes a comma-separated list of partitions; names are letters, digits, _ . -
+        const std::regex partitions(R"([A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*)");
+        const std::regex name(R"([A-Za-z0-9_.-]+)");
+        if (cmd->count("--partition") > 0 && !std::regex_match(o->partition, partitions))
+            throwInvalid("--partition '" + o->partition +
+                         "': not a partition name or a comma-separated list of them (letters, "
+                         "digits, _ . -)");
+        if (cmd->count("--account") > 0 && !std::regex_match(o->account, name))
+            throwInvalid("--account '" + o->account +
+                         "': not an account name (letters, digits, "
+                         "_ . -)");
+        if (!o->db.empty()) o->db = absolutePath(o->db).string();
         std::vector<Campaign> cs;
         std::vector<std::filesystem::path> campaigns;
         for (const std::string& f : o->files) {
@@ -216,18 +246,27 @@ void addSlurmCommand(CLI::App& app) {
         const std::filesystem::path script =
             o->output.empty() ? campaigns.front().parent_path() / (cs.front().name + ".sbatch")
                               : absolutePath(o->output);
+        if (std::filesystem::is_directory(script, ec))
+            throwInvalid("--output " + script.string() +
+                         ": a directory; give the script's file name");
         std::string targets;
         for (const std::filesystem::path& campaign : campaigns)
             targets += (targets.empty() ? "" : " ") + shellWord(campaign.string());
         // sbatchScript may refuse
         writeReplacing(script, withChecksum(sbatchScript(*o, cs, binary, campaigns)));
-        std::printf("wrote %s (%d nodes, time limit %s)\n"
+        // While the job runs, the database is read on its first node (over NFS a reader on
+        // another host cannot share SQLite's WAL index: docs/cluster.md).
+        const std::string status = shellWord(binary.string()) + " status " + targets +
+                                   (o->db.empty() ? "" : " --db " + shellWord(o->db));
+        std::printf("wrote %s (%d node%s, time limit %s)\n"
                     "submit it:      sbatch %s\n"
-                    "watch it:       jamsweep status %s   (see docs/cluster.md while it runs)\n"
+                    "watch it:       srun --jobid=JOBID --overlap -N1 -n1 -w FIRSTNODE %s\n"
+                    "between jobs:   %s\n"
                     "after a time-limit kill or a crash, submit the same script again: the "
                     "campaign%s\n",
-                    script.c_str(), o->nodes, o->time.c_str(), shellWord(script.string()).c_str(),
-                    targets.c_str(), cs.size() > 1 ? "s resume" : " resumes");
+                    script.c_str(), o->nodes, o->nodes == 1 ? "" : "s", o->time.c_str(),
+                    shellWord(script.string()).c_str(), status.c_str(), status.c_str(),
+                    cs.size() > 1 ? "s resume" : " resumes");
     });
 }
 

@@ -44,7 +44,12 @@ TEST(SlurmCommand, WritesAnSbatchScriptThatRunsTheMpiBackend) {
     const fs::path script = d / "slurmy.sbatch";
     ASSERT_TRUE(fs::exists(script)) << o.out;
     EXPECT_NE(o.out.find("sbatch " + script.string()), std::string::npos) << o.out;
-    EXPECT_NE(o.out.find("jamsweep status"), std::string::npos) << o.out;
+    // Watched from the job's first node while it runs (docs/cluster.md), by the binary's path.
+    EXPECT_NE(o.out.find("srun --jobid=JOBID --overlap -N1 -n1 -w FIRSTNODE " +
+                         jamsweep::test::jamsweepBinary() + " status "),
+              std::string::npos)
+        << o.out;
+    EXPECT_NE(o.out.find("(16 nodes,"), std::string::npos) << o.out;
     const std::string s = slurp(script);
     for (const char* line : {"#!/bin/bash\n", "#SBATCH --nodes=16\n", "#SBATCH --time=1-12:00:00\n",
                              "#SBATCH --partition=compute\n", "#SBATCH --account=phys7\n",
@@ -91,6 +96,13 @@ TEST(SlurmCommand, RefusesABadTimeOrCampaignAndWritesNothing) {
     EXPECT_NE(o.out.find("--time"), std::string::npos) << o.out;
     o = runJamsweep("slurm " + (d / "c.toml").string() + " --partition 'a;rm'");
     EXPECT_EQ(o.exit_code, 2) << o.out;
+    // Within the 2 minutes the script keeps for checkpointing; an empty name; a directory.
+    for (const std::string& bad : {std::string(" --time 00:02:00"), std::string(" --partition ''"),
+                                   std::string(" --account ''"), " --output " + d.string()}) {
+        o = runJamsweep("slurm " + (d / "c.toml").string() + bad);
+        EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.out;
+        EXPECT_EQ(jamsweep::test::lineCount(o.out), 1) << bad << ": " << o.out;
+    }
     std::ofstream(d / "broken.toml") << "[campaign]\nname = \"broken\"\n";
     o = runJamsweep("slurm " + (d / "broken.toml").string());
     EXPECT_EQ(o.exit_code, 2) << o.out;
@@ -214,4 +226,24 @@ TEST(SlurmCommand, AnUnwritableScriptIsAStorageErrorAndLeavesNothing) {
                                   (d / "job.sbatch").string());
     EXPECT_EQ(kept.exit_code, 2) << kept.out;
     EXPECT_EQ(slurp(d / "job.sbatch"), edited);
+}
+
+// A partition list, a database given to run (as on a file system without working locks), and
+// Slurm's 0 for the partition's own limit.
+TEST(SlurmCommand, PassesADatabaseAndTakesPartitionListsAndTheDefaultLimit) {
+    const fs::path d = freshDir("db");
+    const auto o = runJamsweep("slurm " + (d / "c.toml").string() +
+                               " --partition compute,debug --time 00:00:00 --db " +
+                               (d / "home" / "c.sqlite").string());
+    ASSERT_EQ(o.exit_code, 0) << o.out;
+    const std::string s = slurp(d / "slurmy.sbatch");
+    EXPECT_NE(s.find("#SBATCH --partition=compute,debug\n"), std::string::npos) << s;
+    EXPECT_NE(s.find("#SBATCH --time=00:00:00\n"), std::string::npos) << s;
+    EXPECT_NE(s.find(" --mpi --db '" + (d / "home" / "c.sqlite").string() + "'"), std::string::npos)
+        << s;
+    EXPECT_NE(o.out.find(" status " + fs::absolute(d / "c.toml").string() + " --db " +
+                         (d / "home" / "c.sqlite").string()),
+              std::string::npos)
+        << o.out;
+    EXPECT_EQ(std::system(("bash -n '" + (d / "slurmy.sbatch").string() + "'").c_str()), 0);
 }
