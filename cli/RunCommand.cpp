@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -417,11 +418,25 @@ void addRunCommands(CLI::App& app, int& exit_code) {
         cmd->add_flag("--mpi", opt->mpi,
                       "Run across the ranks of mpirun/srun: rank 0 keeps the database, the others "
                       "run tasks with --threads each (docs/cluster.md)");
+        CLI::Option* mpi_flag = cmd->get_option("--mpi");
         cmd->add_option("--heartbeat-timeout", opt->heartbeat_timeout_s,
                         "With --mpi: seconds of silence after which a worker's tasks go back to "
                         "pending (default 120)")
-            ->check(positiveNumber());
+            ->check(positiveNumber())
+            ->needs(mpi_flag);
         cmd->callback([opt, &exit_code, resume, name]() {
+            // Started by mpirun or srun with several ranks but without --mpi, every rank would
+            // run the campaign on its own and all but one would fail on the database's lock
+            // (and mpirun would then end the one that runs): say so before anything starts.
+            if (!opt->mpi) {
+                for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+                    const char* v = std::getenv(size);
+                    if (v && std::atoi(v) > 1)
+                        throwInvalid(std::string("started as one of ") + v + " MPI ranks (" + size +
+                                     ") without --mpi: add --mpi, or run it without "
+                                     "mpirun/srun");
+                }
+            }
             opt->command = commandLine();
             if (opt->command.empty()) // no /proc: the options that decide what runs
                 opt->command =

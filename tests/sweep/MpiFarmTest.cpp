@@ -425,3 +425,20 @@ TEST(MpiFarm, AWorkerStoppedBeforeItReadsAnAssignmentGivesTheTaskBackUntouched) 
     EXPECT_EQ(count(db, "attempts = 1"), 1) << out;
     EXPECT_EQ(runFiles(dir / "probe.runs"), 0u) << out;
 }
+
+// Started by mpirun with two ranks but without --mpi, each rank would run the campaign on its own
+// (one would fail on the database's lock and mpirun would end the other): refused before
+// anything is written.
+TEST(MpiFarm, RanksWithoutMpiAreRefusedBeforeAnythingIsWritten) {
+    const fs::path dir = makeCampaign("no-mpi-flag", kStopRace);
+    const pid_t job =
+        test::spawnProcess({JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "2",
+                            JAMSWEEP_BINARY, "run", (dir / "c.toml").string()},
+                           dir / "log.txt");
+    EXPECT_NE(waitExit(job), 0);
+    const std::string log = slurp(dir / "log.txt");
+    EXPECT_NE(log.find("started as one of 2 MPI ranks (OMPI_COMM_WORLD_SIZE) without --mpi"),
+              std::string::npos)
+        << log;
+    EXPECT_FALSE(fs::exists(dir / "mpi-stop.sqlite")) << log;
+}
