@@ -333,9 +333,10 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     fo.stop = &stop;
     fo.on_lost = [](const LostWorker& w, double silent_s) {
         std::fprintf(stderr,
-                     "jamsweep: rank %d (%s) has not answered for %.0f s: its %d tasks go back to "
-                     "pending for a later run\n",
-                     w.rank, w.host.empty() ? "no hello" : w.host.c_str(), silent_s, w.tasks);
+                     "jamsweep: rank %d (%s) has not answered for %.0f s: its %d task%s go%s "
+                     "back to pending for a later run\n",
+                     w.rank, w.host.empty() ? "no hello" : w.host.c_str(), silent_s, w.tasks,
+                     w.tasks == 1 ? "" : "s", w.tasks == 1 ? "es" : "");
     };
     if (session.rank() != 0) {
         std::fprintf(stderr, "jamsweep: rank %d of %d on %s (pid %d): worker\n", session.rank(),
@@ -365,9 +366,10 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
     if (!farm.lostWorkers().empty()) {
         // A worker that stopped answering may never reach MPI_Finalize; everything is recorded,
         // so end the job rather than wait for it.
-        std::printf("%zu workers stopped answering; their tasks are pending. Rerun the same "
+        const std::size_t lost = farm.lostWorkers().size();
+        std::printf("%zu worker%s stopped answering; %s tasks are pending. Rerun the same "
                     "command to finish them.\n",
-                    farm.lostWorkers().size());
+                    lost, lost == 1 ? "" : "s", lost == 1 ? "its" : "their");
         std::fflush(stdout);
         session.abortJob(code != 0 ? code : 3);
     }

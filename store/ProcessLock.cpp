@@ -32,7 +32,7 @@ ProcessLock::ProcessLock(const std::filesystem::path& database) {
         throw Error(ErrorCode::Storage,
                     path.string() + ": cannot open the lock file: " + std::strerror(errno));
     if (::flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
-        char buf[32] = {};
+        char buf[320] = {};
         const ssize_t got = ::pread(m_fd, buf, sizeof buf - 1, 0);
         ::close(m_fd);
         m_fd = -1;
@@ -43,7 +43,11 @@ ProcessLock::ProcessLock(const std::filesystem::path& database) {
                                             ") is running " + database.string() +
                                             "; wait for it to finish or stop it");
     }
-    const std::string pid = std::to_string(::getpid()) + "\n";
+    // "<pid> on <host>": on a cluster the holder may be another node's process.
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    const std::string pid =
+        std::to_string(::getpid()) + (host[0] ? std::string(" on ") + host : std::string()) + "\n";
     if (::ftruncate(m_fd, 0) == 0) {
         [[maybe_unused]] const ssize_t w = ::pwrite(m_fd, pid.data(), pid.size(), 0);
     }

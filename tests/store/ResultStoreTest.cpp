@@ -353,7 +353,12 @@ TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
         ResultStore second = ResultStore::openForWriting(db);
         FAIL() << "a second writer must be refused";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("another jamsweep process"), std::string::npos)
+        // The holder by pid and host: on a cluster it may be another node's process.
+        char host[256] = {};
+        ASSERT_EQ(::gethostname(host, sizeof host - 1), 0);
+        EXPECT_NE(std::string(e.what()).find("another jamsweep process (pid " +
+                                             std::to_string(::getpid()) + " on " + host + ")"),
+                  std::string::npos)
             << e.what();
     }
     EXPECT_NO_THROW(ResultStore::openForReading(db)) << "readers are welcome";
