@@ -12,19 +12,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/ContactSums.hpp"
 #include "engine/LeesEdwardsBox.hpp"
 #include "engine/NeighbourList.hpp"
 #include "engine/ParticleState.hpp"
 
 namespace jamsweep {
-
-struct ContactSums {
-    // sum over pairs of r_ij,a F_ij,b, symmetric for central forces: xx, yy, zz, xy, xz, yz [k a^2]
-    std::array<double, 6> virial{};
-    std::uint64_t contacts = 0;
-    double dissipation = 0.0;    // sum of eta v_n^2, the dashpots' power [k a^2 sqrt(k/m)]
-    double elastic_energy = 0.0; // [k a^2]
-};
 
 // Single-precision copy of positions and radii for the pair loop's first pass (see below).
 struct PackedPosition {

@@ -7,6 +7,7 @@
 #include "engine/ContactLaw.hpp"
 #include "engine/LeesEdwardsBox.hpp"
 #include "engine/ParticleState.hpp"
+#include "engine/RelaxationReport.hpp"
 
 namespace jamsweep {
 
@@ -16,12 +17,6 @@ double mixtureDiameter(std::size_t i);
 double mixtureSolidVolume(std::size_t n);
 // Side of the cube that holds n particles at volume fraction nu.
 double cubeSide(std::size_t n, double nu);
-
-struct RelaxationReport {
-    int iterations = 0;
-    double max_force = 0.0;   // max |F_i| at the end [k a]
-    double max_overlap = 0.0; // max delta at the end [a]
-};
 
 // Random positions, zero velocities. Fills s and returns the box (shear rate 0).
 LeesEdwardsBox placeRandomly(ParticleState& s, std::size_t n, double nu, std::uint64_t seed);

@@ -19,6 +19,7 @@
 #include "engine/Packing.hpp"
 #include "engine/ParticleState.hpp"
 #include "engine/SimulationConfig.hpp"
+#include "engine/SimulationResult.hpp"
 #include "engine/SimulationSnapshot.hpp"
 #include "engine/SteadyStateStats.hpp"
 
@@ -32,26 +33,6 @@ inline constexpr std::size_t kFilteredPairLoopFrom = 4096;
 
 // Called on every sample, in both phases (statistics use production samples only).
 using SampleSink = std::function<void(const Sample&, Phase)>;
-
-struct SimulationResult {
-    std::array<Estimate, kObservableCount> estimates;
-    double strain = 0.0;     // production strain averaged over
-    std::uint64_t steps = 0; // steps taken, equilibration included
-    double wall_s = 0.0;     // preparation plus stepping
-    double preparation_s = 0.0;
-    double particle_steps_per_s = 0.0; // N * steps / stepping time
-    std::uint64_t neighbour_builds = 0;
-    double box_side = 0.0;
-    double dt = 0.0;
-    std::uint64_t sample_interval = 0;
-    RelaxationReport preparation;
-    std::optional<Estimate> nu; // the measured volume fraction, constant pressure only
-    // Correlation coefficient of the errors of the means of Sigma and Pi (engine/
-    // BlockingCovariance.hpp); NaN when unknown (a run continued from a checkpoint without it).
-    double sigma_pi_correlation = std::numeric_limits<double>::quiet_NaN();
-
-    const Estimate& operator[](Observable o) const { return estimates[o]; }
-};
 
 class Simulation {
 public:

@@ -6,9 +6,9 @@
 #include <optional>
 #include <vector>
 
-#include "engine/Observables.hpp"
-#include "engine/Packing.hpp"
+#include "engine/Observable.hpp"
 #include "engine/ParticleState.hpp"
+#include "engine/RelaxationReport.hpp"
 #include "engine/SteadyStateStats.hpp"
 
 namespace jamsweep {

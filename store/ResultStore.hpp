@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/Simulation.hpp"
+#include "engine/SimulationConfig.hpp"
+#include "engine/SimulationResult.hpp"
 #include "store/Database.hpp"
 #include "store/ProcessLock.hpp"
 

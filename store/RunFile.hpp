@@ -12,7 +12,8 @@
 #include <variant>
 #include <vector>
 
-#include "engine/Observables.hpp"
+#include "engine/ContactSums.hpp"
+#include "engine/Observable.hpp"
 #include "engine/SimulationSnapshot.hpp"
 
 namespace jamsweep {
