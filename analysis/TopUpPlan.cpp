@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/Error.hpp"
+#include "engine/SimulationConfig.hpp"
 
 namespace jamsweep::analysis {
 
@@ -180,9 +181,18 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& all_records,
         plan.equilibrate_strain = protocols.begin()->first;
         plan.production_strain = protocols.begin()->second;
     }
-    for (const TopUpPoint& p : plan.points)
-        plan.cost += static_cast<double>(p.new_seeds.size()) * static_cast<double>(plan.model.n) *
-                     (plan.equilibrate_strain + plan.production_strain) / (p.gamma * plan.model.dt);
+    // In whole steps, as the tasks' own cost is (sweep/TaskIdentity's taskCost): N times the
+    // steps of equilibration and production.
+    for (const TopUpPoint& p : plan.points) {
+        SimulationConfig c;
+        c.n = static_cast<std::size_t>(plan.model.n);
+        c.dt = plan.model.dt;
+        c.shear_rate = p.gamma;
+        c.equilibrate_strain = plan.equilibrate_strain;
+        c.production_strain = plan.production_strain;
+        plan.cost += static_cast<double>(p.new_seeds.size()) * static_cast<double>(c.n) *
+                     static_cast<double>(equilibrationSteps(c) + productionSteps(c));
+    }
     return plan;
 }
 

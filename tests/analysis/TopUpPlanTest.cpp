@@ -64,6 +64,10 @@ TEST(TopUpPlan, CountsRunsFromTheInverseSquareLawAndTakesTheSmallestFreeSeeds) {
     EXPECT_DOUBLE_EQ(plan.production_strain, 10.0);
     // Three runs of N (2 + 10) / (Gamma dt) particle-steps.
     EXPECT_DOUBLE_EQ(plan.cost, 3 * 1728 * 12.0 / (1e-4 * 0.05));
+    // In whole steps, as a task's own cost: at Gamma = 3e-4 the strains 2 and 10 take
+    // ceil(133333.3) + ceil(666666.7) = 800001 steps, not 800000.
+    const TopUpPlan odd = planTopUp({run(0.63, 3e-4, 0.06, 1)}, {}, {});
+    EXPECT_DOUBLE_EQ(odd.cost, 3 * 1728 * 800001.0);
     // A safety factor of 1.5 on the errors: (9/3)^2 = 9 runs in all.
     TopUpOptions o;
     o.safety = 1.5;
