@@ -258,6 +258,8 @@ SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOp
         for (std::size_t i : w.held) {
             TaskOutcome o;
             o.kind = TaskOutcome::Kind::Interrupted;
+            // Not known to be checkpointed: it resumes from its last periodic checkpoint.
+            o.error = "its worker stopped answering; pending again, from its last checkpoint";
             // Its time on the task is lost with it: the task's CPU time becomes unknown, until a
             // later segment resumes from a checkpoint that carries the run's CPU time.
             storeOf(i).markInterrupted(tasks[i].id, 0.0, std::nullopt);

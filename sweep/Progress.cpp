@@ -110,7 +110,10 @@ void Progress::finished(std::size_t i, const TaskOutcome& o) {
         break;
     case TaskOutcome::Kind::Interrupted:
         m_state[i] = 4, ++m_interrupted;
-        std::fprintf(m_out, "saved  %s: checkpointed\n", describe(i).c_str());
+        if (o.error.empty())
+            std::fprintf(m_out, "saved  %s: checkpointed\n", describe(i).c_str());
+        else // given up on (a lost MPI worker's task), not known to be saved just now
+            std::fprintf(m_out, "lost   %s: %s\n", describe(i).c_str(), o.error.c_str());
         break;
     }
     std::fflush(m_out);

@@ -246,7 +246,7 @@ TEST(MpiFarm, WorkerKilledMidTaskThenRerunGivesIdenticalResults) {
     ASSERT_TRUE(waitForFirstCheckpoint(dir, job));
     ASSERT_EQ(kill(worker, SIGKILL), 0);
     // Open MPI ends the whole job when a rank dies.
-    EXPECT_NE(waitExit(job), 0) << slurp(dir / "log.txt");
+    EXPECT_NE(test::waitExitWithin(job, 60.0, dir / "log.txt"), 0) << slurp(dir / "log.txt");
     const fs::path db = dir / "mpi-faults.sqlite";
     EXPECT_GE(count(db, "status = 'running'"), 1) << "the killed worker held a task";
     EXPECT_LT(count(db, "status = 'done'"), 8);
@@ -271,12 +271,14 @@ TEST(MpiFarm, SilentWorkerIsGivenUpAndItsTasksResumeWithoutMpi) {
     ASSERT_GT(worker, 0) << slurp(dir / "log.txt");
     ASSERT_TRUE(waitForFirstCheckpoint(dir, job));
     ASSERT_EQ(kill(worker, SIGSTOP), 0);
-    const int code = waitExit(job);
+    const int code = test::waitExitWithin(job, 60.0, dir / "log.txt");
     kill(worker, SIGKILL); // if the job's end has not already taken it
     const std::string log = slurp(dir / "log.txt");
     EXPECT_NE(code, 0) << log;
     EXPECT_NE(log.find("has not answered"), std::string::npos) << log;
     EXPECT_NE(log.find("Rerun the same command"), std::string::npos) << log;
+    // Its task is logged as lost with it, not as "checkpointed", which nobody knows it was.
+    EXPECT_NE(log.find(": its worker stopped answering; pending again"), std::string::npos) << log;
     const fs::path db = dir / "mpi-faults.sqlite";
     // The silent worker's tasks were given back, not left running, and not run by the other.
     EXPECT_EQ(count(db, "status = 'running'"), 0);
@@ -383,7 +385,7 @@ TEST(MpiFarm, SilentWorkerWithTwoDatabasesGivesItsTasksBackToTheirOwn) {
     ASSERT_GT(worker, 0) << slurp(dir / "log.txt");
     ASSERT_TRUE(waitForFirstCheckpoint(dir, job, "faults-b"));
     ASSERT_EQ(kill(worker, SIGSTOP), 0);
-    const int code = waitExit(job);
+    const int code = test::waitExitWithin(job, 60.0, dir / "log.txt");
     kill(worker, SIGKILL);
     const std::string log = slurp(dir / "log.txt");
     EXPECT_NE(code, 0) << log;

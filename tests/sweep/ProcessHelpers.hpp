@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,6 +46,27 @@ inline int waitExit(pid_t pid) {
     if (WIFEXITED(status)) return WEXITSTATUS(status);
     if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
     return -1;
+}
+
+// waitExit for a job that ends by MPI_Abort or a dead rank: Open MPI 4.1's mpirun has been seen
+// to hang there after every rank had exited (ORTE_ERROR_LOG "Data unpack would read past end of
+// buffer" in show_help.c, then never reaping them; once in many runs, under load). After
+// `seconds` the job is killed and its exit reported as 128 + SIGKILL, with a line in `log`:
+// the test then checks what the ranks left, as after any failed job.
+inline int waitExitWithin(pid_t pid, double seconds, const std::filesystem::path& log) {
+    for (double waited = 0.0; waited < seconds; waited += 0.05) {
+        int status = 0;
+        if (waitpid(pid, &status, WNOHANG) == pid) {
+            if (WIFEXITED(status)) return WEXITSTATUS(status);
+            if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+            return -1;
+        }
+        usleep(50000);
+    }
+    kill(pid, SIGKILL);
+    std::ofstream(log, std::ios::app)
+        << "test: mpirun had not exited after " << seconds << " s; killed\n";
+    return waitExit(pid);
 }
 
 // A new empty directory <tmp>/jamsweep-<prefix>-<name>-<pid> holding c.toml with the given text.
