@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -24,7 +25,8 @@ namespace jamsweep::cli {
 namespace {
 
 struct QueryOptions {
-    std::string target, db, format = "table", campaign, law, sql;
+    std::vector<std::string> targets;
+    std::string db, format = "table", campaign, law, sql;
     std::optional<double> nu_min, nu_max, gamma_min, gamma_max;
 };
 
@@ -69,17 +71,18 @@ std::string blobLiteral(const std::string& bytes) {
     return out + "'";
 }
 
-void print(sql::Statement& st, const std::string& format) {
-    const int ncol = st.columnCount();
+// A statement's rows, read whole: query prints the rows of several databases as one table.
+struct Table {
     std::vector<std::string> names;
-    for (int i = 0; i < ncol; ++i)
-        names.push_back(st.columnName(i));
-    // JSON keys must differ (a reader keeps one of two alike): the second "a" is "a_2".
-    std::vector<std::string> keys = names;
-    for (int i = 0; i < ncol; ++i)
-        for (int k = 2; std::count(keys.begin(), keys.begin() + i, keys[i]) > 0; ++k)
-            keys[i] = names[i] + "_" + std::to_string(k);
     std::vector<std::vector<Cell>> rows;
+};
+
+// The rows of st; its last `hidden` columns are read but not shown (they join databases).
+Table readTable(sql::Statement& st, int hidden = 0) {
+    Table t;
+    const int ncol = st.columnCount();
+    for (int i = 0; i < ncol - hidden; ++i)
+        t.names.push_back(st.columnName(i));
     while (st.step()) {
         std::vector<Cell> row(ncol);
         for (int i = 0; i < ncol; ++i) {
@@ -93,8 +96,20 @@ void print(sql::Statement& st, const std::string& format) {
             else if (row[i].type != SQLITE_NULL)
                 row[i].s = st.getText(i);
         }
-        rows.push_back(std::move(row));
+        t.rows.push_back(std::move(row));
     }
+    return t;
+}
+
+void print(const Table& table, const std::string& format) {
+    const std::vector<std::string>& names = table.names;
+    const std::vector<std::vector<Cell>>& rows = table.rows;
+    const int ncol = static_cast<int>(names.size());
+    // JSON keys must differ (a reader keeps one of two alike): the second "a" is "a_2".
+    std::vector<std::string> keys = names;
+    for (int i = 0; i < ncol; ++i)
+        for (int k = 2; std::count(keys.begin(), keys.begin() + i, keys[i]) > 0; ++k)
+            keys[i] = names[i] + "_" + std::to_string(k);
     if (format == "csv") {
         for (int i = 0; i < ncol; ++i)
             std::printf("%s%s", i ? "," : "", csvQuote(names[i]).c_str());
@@ -146,8 +161,12 @@ void print(sql::Statement& st, const std::string& format) {
 void addQueryCommand(CLI::App& app) {
     auto opt = std::make_shared<QueryOptions>();
     CLI::App* cmd = app.add_subcommand("query", "Results as a table, CSV or JSON (read-only)");
-    cmd->add_option("target", opt->target, "Campaign file (.toml) or database");
-    cmd->add_option("--db", opt->db, "Results database");
+    cmd->add_option("targets", opt->targets,
+                    "Campaign files (.toml) or databases; the rows of several are one table (a "
+                    "task in two copies of a database once)");
+    cmd->add_option("--db", opt->db,
+                    "Results database (with a campaign file: that campaign's rows "
+                    "of it)");
     cmd->add_option("--format", opt->format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}))
         ->capture_default_str();
@@ -157,23 +176,41 @@ void addQueryCommand(CLI::App& app) {
     cmd->add_option("--nu-max", opt->nu_max, "Largest nu");
     cmd->add_option("--gamma-min", opt->gamma_min, "Smallest Gamma");
     cmd->add_option("--gamma-max", opt->gamma_max, "Largest Gamma");
-    cmd->add_option("--sql", opt->sql, "A read-only SQL statement instead of the filters");
+    cmd->add_option("--sql", opt->sql,
+                    "A read-only SQL statement instead of the filters (one database)");
     cmd->callback([opt, cmd]() {
         std::string campaign = opt->campaign;
-        if (!opt->target.empty() && !opt->db.empty()) {
-            if (!isCampaignFile(opt->target))
-                throwInvalid("db: give the database as the target or with --db, not both (" +
-                             opt->target + " and " + opt->db + ")");
-            // A campaign file with --db: that campaign's results in that database.
-            const std::string name = loadCampaign(opt->target).name;
-            if (!campaign.empty() && campaign != name)
-                throwInvalid("campaign: " + campaign + " is not the campaign of " + opt->target +
-                             " (" + name + ")");
-            if (cmd->count("--sql") > 0)
-                throwInvalid("sql: the statement replaces the campaign selection of " +
-                             opt->target + "; give the database alone");
-            campaign = name;
+        const bool has_sql = cmd->count("--sql") > 0;
+        std::vector<std::filesystem::path> databases;
+        if (!opt->db.empty()) {
+            if (opt->targets.size() > 1)
+                throwInvalid("db: with --db give one campaign file (its campaign's rows of the "
+                             "database are read), not " +
+                             std::to_string(opt->targets.size()) + " targets");
+            if (!opt->targets.empty()) {
+                const std::string& target = opt->targets.front();
+                if (!isCampaignFile(target))
+                    throwInvalid("db: give the database as the target or with --db, not both (" +
+                                 target + " and " + opt->db + ")");
+                // A campaign file with --db: that campaign's results in that database.
+                const std::string name = loadCampaign(target).name;
+                if (!campaign.empty() && campaign != name)
+                    throwInvalid("campaign: " + campaign + " is not the campaign of " + target +
+                                 " (" + name + ")");
+                if (has_sql)
+                    throwInvalid("sql: the statement replaces the campaign selection of " + target +
+                                 "; give the database alone");
+                campaign = name;
+            }
+            databases.emplace_back(opt->db);
+        } else {
+            for (const std::string& target : opt->targets)
+                databases.push_back(resolveDatabase(target, ""));
+            if (databases.empty()) throwInvalid("give a campaign file or a database (or --db)");
         }
+        if (has_sql && databases.size() > 1)
+            throwInvalid("sql: a statement reads one database; give one, not " +
+                         std::to_string(databases.size()) + " (the filters read several)");
         for (const auto& [option, bound] :
              {std::pair{"nu-min", opt->nu_min}, std::pair{"nu-max", opt->nu_max},
               std::pair{"gamma-min", opt->gamma_min}, std::pair{"gamma-max", opt->gamma_max}})
@@ -192,7 +229,7 @@ void addQueryCommand(CLI::App& app) {
                 throwInvalid(std::string(name) + "-min " + analysis::numberText(*lo, "%g") +
                              " is above " + name + "-max " + analysis::numberText(*hi, "%g") +
                              ": the range is empty");
-        if (cmd->count("--sql") > 0) {
+        if (has_sql) {
             for (const char* filter :
                  {"--campaign", "--law", "--nu-min", "--nu-max", "--gamma-min", "--gamma-max"})
                 if (cmd->count(filter) > 0)
@@ -200,8 +237,8 @@ void addQueryCommand(CLI::App& app) {
                                  filter + " into it as a WHERE clause instead");
         }
         if (!opt->law.empty()) parseLaw(opt->law); // names the laws there are
-        ResultStore store = ResultStore::openForReading(resolveDatabase(opt->target, opt->db));
-        if (cmd->count("--sql") > 0) {
+        if (has_sql) {
+            ResultStore store = ResultStore::openForReading(databases.front());
             // SQL that does not prepare (a typo, an unknown column) is the user's: exit 2.
             std::optional<sql::Statement> prepared;
             try {
@@ -215,19 +252,31 @@ void addQueryCommand(CLI::App& app) {
             // VACUUM INTO's new file, which SQLite creates before it fails.
             if (!st.readOnly())
                 throwInvalid("sql: not a read-only statement; query only reads the database");
-            print(st, opt->format);
+            print(readTable(st), opt->format);
             return;
         }
+        // Every database is opened (and its campaigns read) before anything is printed: a
+        // missing or damaged one is an error, not a table that lacks its rows.
+        std::vector<ResultStore> stores;
+        for (const auto& path : databases)
+            stores.push_back(ResultStore::openForReading(path));
         if (!campaign.empty()) {
-            std::string names;
-            bool known = false;
-            for (const StoredCampaign& c : store.campaigns()) {
-                known = known || c.name == campaign;
-                names += (names.empty() ? "" : ", ") + c.name;
+            std::vector<std::string> names;
+            for (ResultStore& store : stores)
+                for (const StoredCampaign& c : store.campaigns())
+                    if (std::find(names.begin(), names.end(), c.name) == names.end())
+                        names.push_back(c.name);
+            if (std::find(names.begin(), names.end(), campaign) == names.end()) {
+                std::string held;
+                for (const std::string& n : names)
+                    held += (held.empty() ? "" : ", ") + n;
+                const bool one = stores.size() == 1;
+                throwInvalid("campaign: no campaign " + campaign + " in " +
+                             (one ? stores.front().path().string()
+                                  : "the " + std::to_string(stores.size()) + " databases") +
+                             (held.empty() ? (one ? " (it holds none)" : " (they hold none)")
+                                           : (one ? " (it holds " : " (they hold ") + held + ")"));
             }
-            if (!known)
-                throwInvalid("campaign: no campaign " + campaign + " in " + store.path().string() +
-                             (names.empty() ? " (it holds none)" : " (it holds " + names + ")"));
         }
         std::string where;
         auto add = [&](const std::string& clause) {
@@ -239,25 +288,44 @@ void addQueryCommand(CLI::App& app) {
         if (opt->nu_max) add("nu <= ?4");
         if (opt->gamma_min) add("gamma >= ?5");
         if (opt->gamma_max) add("gamma <= ?6");
-        auto st = store.database().prepare(
-            "SELECT campaign, law, n, eta, dt, nu, gamma, seed, "
-            "sigma, sigma_err, pi, pi_err, temperature, "
-            "temperature_err, coordination, coordination_err, "
-            "strain, inertial_number, friction, ensemble, "
-            "pi_target, nu_err, inertial_number_err, "
-            "friction_err, " +
-            std::string(store.schemaVersion() >= 6 ? "sigma_pi_corr" : "NULL AS sigma_pi_corr") +
-            " FROM results" + where + " ORDER BY campaign, law, nu, gamma, seed");
-        if (!campaign.empty()) st.bind(1, campaign);
-        if (!opt->law.empty()) st.bind(2, opt->law);
-        // The bounds hold within fit's window tolerance: a value printed to 6 digits (10^-4.5 is
-        // 3.16228e-05) selects the grid value it stands for.
-        const double lo = 1.0 - analysis::kWindowTolerance, hi = 1.0 + analysis::kWindowTolerance;
-        if (opt->nu_min) st.bind(3, *opt->nu_min * lo);
-        if (opt->nu_max) st.bind(4, *opt->nu_max * hi);
-        if (opt->gamma_min) st.bind(5, *opt->gamma_min * lo);
-        if (opt->gamma_max) st.bind(6, *opt->gamma_max * hi);
-        print(st, opt->format);
+        Table table;
+        std::set<std::pair<std::string, std::string>> seen; // (campaign, task hash)
+        for (ResultStore& store : stores) {
+            // task_hash, read but not shown, is the same task in two copies of a database.
+            auto st = store.database().prepare(
+                "SELECT campaign, law, n, eta, dt, nu, gamma, seed, "
+                "sigma, sigma_err, pi, pi_err, temperature, "
+                "temperature_err, coordination, coordination_err, "
+                "strain, inertial_number, friction, ensemble, "
+                "pi_target, nu_err, inertial_number_err, "
+                "friction_err, " +
+                std::string(store.schemaVersion() >= 6 ? "sigma_pi_corr"
+                                                       : "NULL AS sigma_pi_corr") +
+                ", task_hash FROM results" + where + " ORDER BY campaign, law, nu, gamma, seed");
+            if (!campaign.empty()) st.bind(1, campaign);
+            if (!opt->law.empty()) st.bind(2, opt->law);
+            // The bounds hold within fit's window tolerance: a value printed to 6 digits
+            // (10^-4.5 is 3.16228e-05) selects the grid value it stands for.
+            const double lo = 1.0 - analysis::kWindowTolerance,
+                         hi = 1.0 + analysis::kWindowTolerance;
+            if (opt->nu_min) st.bind(3, *opt->nu_min * lo);
+            if (opt->nu_max) st.bind(4, *opt->nu_max * hi);
+            if (opt->gamma_min) st.bind(5, *opt->gamma_min * lo);
+            if (opt->gamma_max) st.bind(6, *opt->gamma_max * hi);
+            Table part = readTable(st, 1);
+            table.names = part.names;
+            for (auto& row : part.rows)
+                if (seen.emplace(row[0].s, row.back().s).second) {
+                    row.pop_back();
+                    table.rows.push_back(std::move(row));
+                }
+        }
+        // Campaign, law, nu, Gamma, seed, as one database's rows are ordered.
+        std::stable_sort(table.rows.begin(), table.rows.end(), [](const auto& a, const auto& b) {
+            return std::tie(a[0].s, a[1].s, a[5].d, a[6].d, a[7].i) <
+                   std::tie(b[0].s, b[1].s, b[5].d, b[6].d, b[7].i);
+        });
+        print(table, opt->format);
     });
 }
 

@@ -422,6 +422,60 @@ TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
     EXPECT_EQ(one.out.find("\nsmall,"), std::string::npos) << one.out;
 }
 
+// Several databases are one table, in one order; a task in a database and in its copy (a
+// snapshot beside the working one) is one row; a missing one is an error before any row.
+TEST(QueryCommand, SeveralDatabasesAreOneTable) {
+    const fs::path dir = smallCampaign();
+    const fs::path d = freshDir("several-query");
+    fs::copy_file(dir / "small.sqlite", d / "copy.sqlite");
+    std::string other = kSmall;
+    other.replace(other.find("name = \"small\""), 14, "name = \"other\"");
+    other.replace(other.find("nu = [0.60, 0.64]"), 17, "nu = [0.62]");
+    std::ofstream(d / "other.toml") << other;
+    ASSERT_EQ(sh("run " + (d / "other.toml").string() + " --threads 2").exit_code, 0);
+    const std::string small = (dir / "small.sqlite").string(), copy = (d / "copy.sqlite").string(),
+                      other_db = (d / "other.sqlite").string();
+    const Outcome all = sh("query " + small + " " + copy + " " + other_db + " --format csv");
+    ASSERT_EQ(all.exit_code, 0) << all.out;
+    EXPECT_EQ(lines(all.out), 7) << all.out; // header, small's 4 once, other's 2
+    // Ordered by campaign, then nu and Gamma: other's rows first although its database is last.
+    EXPECT_EQ(all.out.find("\nother,"), all.out.find('\n')) << all.out;
+    EXPECT_LT(all.out.rfind("\nother,"), all.out.find("\nsmall,")) << all.out;
+    const std::size_t g2 = all.out.find(",0.59999999999999998,0.02,"),
+                      g5 = all.out.find(",0.59999999999999998,0.050000000000000003,");
+    ASSERT_NE(g2, std::string::npos) << all.out;
+    EXPECT_LT(g2, g5) << all.out;
+    // The same rows as each database alone, header once.
+    EXPECT_EQ(all.out,
+              sh("query " + other_db + " --format csv").out +
+                  sh("query " + small + " --format csv")
+                      .out.substr(sh("query " + small + " --format csv").out.find('\n') + 1));
+    const Outcome filtered =
+        sh("query " + small + " " + other_db + " --format csv --nu-min 0.61 --nu-max 0.63");
+    EXPECT_EQ(lines(filtered.out), 3) << filtered.out;
+    EXPECT_NE(sh("query " + small + " " + other_db + " --campaign small --format csv")
+                  .out.find("\nsmall,"),
+              std::string::npos);
+    const std::pair<std::string, std::string> refused[] = {
+        {"query " + small + " " + other_db + " --campaign nosuch",
+         "no campaign nosuch in the 2 databases (they hold small, other)"},
+        {"query " + small + " " + other_db + " --sql \"SELECT 1\"",
+         "sql: a statement reads one database; give one, not 2"},
+        {"query " + (d / "other.toml").string() + " " + small + " --db " + other_db,
+         "db: with --db give one campaign file"},
+    };
+    for (const auto& [args, word] : refused) {
+        const Outcome o = sh(args);
+        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
+        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
+        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
+    }
+    const Outcome missing = sh("query " + small + " " + (d / "nosuch.sqlite").string());
+    EXPECT_EQ(missing.exit_code, 4) << missing.out;
+    EXPECT_EQ(lines(missing.out), 1) << missing.out;
+    EXPECT_NE(missing.out.find("nosuch.sqlite: no such database"), std::string::npos);
+}
+
 TEST(StatusCommand, CountsByStatus) {
     const Outcome o = sh("status " + (smallCampaign() / "small.toml").string());
     ASSERT_EQ(o.exit_code, 0) << o.out;
