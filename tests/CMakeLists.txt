@@ -117,6 +117,7 @@ endif()
 add_executable(analysis_tests
     analysis/CriticalPointTest.cpp
     analysis/CsvFileTest.cpp
+    analysis/DirectComparisonTest.cpp
     analysis/EnergyBalanceTest.cpp
     analysis/InversionTest.cpp
     analysis/ModelAnalysisTest.cpp
