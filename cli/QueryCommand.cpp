@@ -18,6 +18,7 @@
 #include "cli/DatabaseArgument.hpp"
 #include "cli/JsonObject.hpp"
 #include "engine/ContactLaw.hpp"
+#include "store/ResultQuery.hpp"
 #include "store/ResultStore.hpp"
 
 namespace jamsweep::cli {
@@ -278,40 +279,23 @@ void addQueryCommand(CLI::App& app) {
                                            : (one ? " (it holds " : " (they hold ") + held + ")"));
             }
         }
-        std::string where;
-        auto add = [&](const std::string& clause) {
-            where += (where.empty() ? " WHERE " : " AND ") + clause;
+        // The bounds hold within fit's window tolerance: a value printed to 6 digits (10^-4.5 is
+        // 3.16228e-05) selects the grid value it stands for.
+        const double lo = 1.0 - analysis::kWindowTolerance, hi = 1.0 + analysis::kWindowTolerance;
+        auto scaled = [](std::optional<double> v, double f) {
+            return v ? std::optional<double>(*v * f) : std::nullopt;
         };
-        if (!campaign.empty()) add("campaign = ?1");
-        if (!opt->law.empty()) add("law = ?2");
-        if (opt->nu_min) add("nu >= ?3");
-        if (opt->nu_max) add("nu <= ?4");
-        if (opt->gamma_min) add("gamma >= ?5");
-        if (opt->gamma_max) add("gamma <= ?6");
+        const ResultFilter filter{campaign,
+                                  opt->law,
+                                  scaled(opt->nu_min, lo),
+                                  scaled(opt->nu_max, hi),
+                                  scaled(opt->gamma_min, lo),
+                                  scaled(opt->gamma_max, hi)};
         Table table;
         std::set<std::pair<std::string, std::string>> seen; // (campaign, task hash)
         for (ResultStore& store : stores) {
             // task_hash, read but not shown, is the same task in two copies of a database.
-            auto st = store.database().prepare(
-                "SELECT campaign, law, n, eta, dt, nu, gamma, seed, "
-                "sigma, sigma_err, pi, pi_err, temperature, "
-                "temperature_err, coordination, coordination_err, "
-                "strain, inertial_number, friction, ensemble, "
-                "pi_target, nu_err, inertial_number_err, "
-                "friction_err, " +
-                std::string(store.schemaVersion() >= 6 ? "sigma_pi_corr"
-                                                       : "NULL AS sigma_pi_corr") +
-                ", task_hash FROM results" + where + " ORDER BY campaign, law, nu, gamma, seed");
-            if (!campaign.empty()) st.bind(1, campaign);
-            if (!opt->law.empty()) st.bind(2, opt->law);
-            // The bounds hold within fit's window tolerance: a value printed to 6 digits
-            // (10^-4.5 is 3.16228e-05) selects the grid value it stands for.
-            const double lo = 1.0 - analysis::kWindowTolerance,
-                         hi = 1.0 + analysis::kWindowTolerance;
-            if (opt->nu_min) st.bind(3, *opt->nu_min * lo);
-            if (opt->nu_max) st.bind(4, *opt->nu_max * hi);
-            if (opt->gamma_min) st.bind(5, *opt->gamma_min * lo);
-            if (opt->gamma_max) st.bind(6, *opt->gamma_max * hi);
+            auto st = selectResults(store, filter);
             Table part = readTable(st, 1);
             table.names = part.names;
             for (auto& row : part.rows)

@@ -21,6 +21,7 @@
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "store/RunFile.hpp"
+#include "store/TaskQueries.hpp"
 #include "store/UtcTime.hpp"
 #include "sweep/Campaign.hpp"
 #include "sweep/CampaignRun.hpp"
@@ -170,25 +171,14 @@ void printRow(const std::string& name, const CampaignStatus& s, const Eta& e, st
 // The failed tasks of a campaign that its next run would retry (attempts below the file's
 // max_attempts; a run's --max-attempts can change that): their count and expected cost. None if
 // the stored text does not parse (a newer file format, say).
-struct Retriable {
-    std::int64_t count = 0;
-    double cost = 0.0, largest = 0.0;
-};
-
-Retriable retriable(ResultStore& store, const StoredCampaign& c) {
+RetriableFailures retriable(ResultStore& store, const StoredCampaign& c) {
     int max_attempts = 0;
     try {
         max_attempts = parseCampaign(c.text, c.name).max_attempts;
     } catch (const Error&) {
         return {};
     }
-    auto st = store.database().prepare(
-        "SELECT count(*), total(t.cost), coalesce(max(t.cost), 0) FROM campaign_tasks ct JOIN "
-        "tasks t ON t.id = ct.task_id WHERE ct.campaign_id = ? AND t.status = 'failed' AND "
-        "t.attempts < ?");
-    st.bind(1, c.id).bind(2, static_cast<std::int64_t>(max_attempts));
-    if (!st.step()) return {};
-    return {st.getInt(0), st.getDouble(1), st.getDouble(2)};
+    return retriableFailures(store, c.id, max_attempts);
 }
 
 // The particle-steps that the checkpoints of a campaign's unfinished tasks already hold, which a
@@ -225,15 +215,6 @@ OpenWork openWork(ResultStore& store, const StoredCampaign& c) {
     return w;
 }
 
-// The two columns that name a task's state point, its name and its value: nu, or for a
-// constant-pressure task its target pressure (`pi_label`; a v1 database has none). `t` prefixes
-// the columns ("t." for a table alias).
-std::string pointColumns(ResultStore& store, const std::string& t, const std::string& pi_label) {
-    if (store.schemaVersion() < 2) return "'nu', " + t + "nu";
-    const std::string cp = "CASE WHEN " + t + "ensemble = 'constant-pressure' THEN ";
-    return cp + "'" + pi_label + "' ELSE 'nu' END, " + cp + t + "pi_target ELSE " + t + "nu END";
-}
-
 // The reruns of `fill-correlations --rerun` that wait in <run file>.rerun (stopped, to be
 // continued by the same command) or are running now (the database's rerun lock is held).
 void printReruns(ResultStore& store) {
@@ -249,20 +230,15 @@ void printReruns(ResultStore& store) {
                 store.path().string().c_str(), files.size(), files.size() == 1 ? "" : "s",
                 running ? "running now" : "stopped (the same command continues them)",
                 files.size() == 1 ? "its checkpoint" : "their checkpoints", runs.string().c_str());
-    auto task =
-        store.database().prepare("SELECT law, " + pointColumns(store, "", "Pi*") +
-                                 ", gamma, seed, key, n, cost FROM tasks WHERE run_file = ?");
     for (const std::string& file : files) {
-        task.reset();
-        task.bind(1, file);
-        if (task.step()) {
+        if (const std::optional<RunFileTask> task = taskOfRunFile(store, file, "Pi*")) {
             // How far it is: its checkpoint's step against the task's steps (cost / N). A file
             // being written that cannot be read now says nothing.
             std::string done;
             try {
                 const RunFileProgress p = RunFile::readProgress(runs / (file + ".rerun"));
-                const double steps = task.getDouble(7) / static_cast<double>(task.getInt(6));
-                if (p.task_key == task.getText(5) && p.checkpoint_step && steps > 0) {
+                const double steps = task->cost / static_cast<double>(task->n);
+                if (p.task_key == task->key && p.checkpoint_step && steps > 0) {
                     char buf[96];
                     std::snprintf(buf, sizeof buf, ", checkpoint at step %.3g of %.3g (%.0f%%)",
                                   static_cast<double>(*p.checkpoint_step), steps,
@@ -271,26 +247,22 @@ void printReruns(ResultStore& store) {
                 }
             } catch (const Error&) {
             }
-            std::printf("  %s %s=%.6g Gamma=%.6g seed=%lld%s\n", task.getText(0).c_str(),
-                        task.getText(1).c_str(), task.getDouble(2), task.getDouble(3),
-                        static_cast<long long>(task.getInt(4)), done.c_str());
+            const TaskPoint& t = task->point;
+            std::printf("  %s %s=%.6g Gamma=%.6g seed=%lld%s\n", t.law.c_str(), t.label.c_str(),
+                        t.value, t.gamma, static_cast<long long>(t.seed), done.c_str());
         } else
             std::printf("  %s (no task of this database)\n", file.c_str());
     }
 }
 
 void printFailures(ResultStore& store) {
-    auto failures = store.database().prepare(
-        "SELECT t.law, " + pointColumns(store, "t.", "Pi") +
-        ", t.gamma, t.seed, t.error, t.status FROM tasks t WHERE t.error IS NOT NULL AND "
-        "t.status = 'failed' ORDER BY t.id LIMIT 10");
     bool header = false;
-    while (failures.step()) {
+    for (const FailedTask& f : failedTasks(store, 10, "Pi")) {
         if (!header)
             std::printf("\nfailed tasks in %s:\n", store.path().string().c_str()), header = true;
-        std::printf("  %s %s=%.6g Gamma=%.3g seed=%lld: %s\n", failures.getText(0).c_str(),
-                    failures.getText(1).c_str(), failures.getDouble(2), failures.getDouble(3),
-                    static_cast<long long>(failures.getInt(4)), failures.getText(5).c_str());
+        const TaskPoint& t = f.point;
+        std::printf("  %s %s=%.6g Gamma=%.3g seed=%lld: %s\n", t.law.c_str(), t.label.c_str(),
+                    t.value, t.gamma, static_cast<long long>(t.seed), f.error.c_str());
     }
 }
 
@@ -306,8 +278,7 @@ void printProcesses(ResultStore& store, std::vector<ProcessEntry>& all) {
     if (processes.empty()) {
         // Finished tasks without a process: run before the database recorded processes (an older
         // build), or copied in from another database.
-        const std::int64_t done =
-            store.database().queryInt("SELECT count(*) FROM tasks WHERE status = 'done'");
+        const std::int64_t done = doneTaskCount(store);
         if (done == 0)
             std::printf("%s: no process has run it\n", db.c_str());
         else
@@ -366,8 +337,7 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
             have.insert(row.spec.key);
         // A task new to this campaign that another campaign of the database finished is only
         // linked by the run: it costs nothing.
-        auto done = store.database().prepare("SELECT 1 FROM tasks WHERE key = ? AND status = "
-                                             "'done'");
+        const std::set<std::string> done = doneTaskKeys(store);
         std::size_t added = 0, linked = 0;
         double to_run = 0.0;
         std::set<std::string> keys;
@@ -375,9 +345,7 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
             keys.insert(t.key);
             if (have.count(t.key)) continue;
             ++added;
-            done.reset();
-            done.bind(1, t.key);
-            if (done.step())
+            if (done.count(t.key))
                 ++linked;
             else
                 to_run += t.cost;
@@ -489,7 +457,7 @@ void addStatusCommand(CLI::App& app) {
                 double largest_left = 0.0;
                 for (const StoredCampaign& c : stored)
                     if (c.name == s.name) {
-                        const Retriable again = retriable(store, c);
+                        const RetriableFailures again = retriable(store, c);
                         s.remaining_cost += again.cost;
                         retry = again.count;
                         const OpenWork open = openWork(store, c);

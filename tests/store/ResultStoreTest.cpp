@@ -17,6 +17,7 @@
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
 #include "store/TaskListing.hpp"
+#include "store/TaskQueries.hpp"
 
 using namespace jamsweep;
 namespace fs = std::filesystem;
@@ -27,15 +28,7 @@ using test::readBytes;
 using test::schemaText;
 
 TaskSpec spec(const std::string& key, double nu, double gamma) {
-    TaskSpec s;
-    s.key = key;
-    s.hash = "h" + key;
-    s.config.nu = nu;
-    s.config.shear_rate = gamma;
-    s.config.dt = 0.05;
-    s.cost = 1e6;
-    s.run_file = s.hash + ".h5";
-    return s;
+    return test::taskSpec(key, nu, gamma);
 }
 
 SimulationResult fakeResult(double sigma, double pi) {
@@ -537,6 +530,13 @@ TEST(ResultStore, ReadsAVersion1DatabaseWithoutChangingIt) {
         EXPECT_EQ(st.getInt(2), 1);
         EXPECT_EQ(st.getInt(3), 1);
         EXPECT_EQ(store.status().size(), 1u);
+        // status's questions: a v1 table has no ensemble, so every point is a volume fraction.
+        const auto t = taskOfRunFile(store, "h-old.h5", "Pi*");
+        ASSERT_TRUE(t.has_value());
+        EXPECT_EQ(t->point.label, "nu");
+        EXPECT_DOUBLE_EQ(t->point.value, 0.64);
+        EXPECT_TRUE(failedTasks(store, 10, "Pi").empty());
+        EXPECT_EQ(doneTaskCount(store), 1);
     }
     EXPECT_EQ(readBytes(db), before);
     sql::Database d(db, sql::Database::Mode::ReadOnly);

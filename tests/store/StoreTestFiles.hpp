@@ -1,6 +1,7 @@
 #pragma once
-// Files for the store tests: a fresh directory per test, a file's bytes (to show that a read-only
-// access or a refusal left it as it was) and a database's schema as text (to compare two).
+// Files for the store tests: a fresh directory per test, a task to store, a file's bytes (to show
+// that a read-only access or a refusal left it as it was) and a database's schema as text (to
+// compare two).
 #include <unistd.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "store/Database.hpp"
+#include "store/ResultStore.hpp"
 
 namespace jamsweep::test {
 
@@ -34,6 +36,19 @@ inline std::string schemaText(sql::Database& d) {
     while (st.step())
         out += st.getText(0) + "\n";
     return out;
+}
+
+// A constant-volume task of key `key` (hash "h" + key, run file <hash>.h5) at (nu, gamma).
+inline TaskSpec taskSpec(const std::string& key, double nu, double gamma) {
+    TaskSpec s;
+    s.key = key;
+    s.hash = "h" + key;
+    s.config.nu = nu;
+    s.config.shear_rate = gamma;
+    s.config.dt = 0.05;
+    s.cost = 1e6;
+    s.run_file = s.hash + ".h5";
+    return s;
 }
 
 } // namespace jamsweep::test
