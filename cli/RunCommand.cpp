@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli/DatabaseArgument.hpp"
+#include "cli/LauncherRank.hpp"
 #include "cli/MachineDescription.hpp"
 #include "cli/NumberValidators.hpp"
 #include "cli/ShellWord.hpp"
@@ -430,15 +431,11 @@ void addRunCommands(CLI::App& app, int& exit_code) {
             // Started by mpirun or srun with several ranks but without --mpi, every rank would
             // run the campaign on its own and all but one would fail on the database's lock
             // (and mpirun would then end the one that runs): say so before anything starts.
-            if (!opt->mpi) {
-                for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
-                    const char* v = std::getenv(size);
-                    if (v && std::atoi(v) > 1)
-                        throwInvalid(std::string("started as one of ") + v + " MPI ranks (" + size +
-                                     ") without --mpi: add --mpi, or run it without "
-                                     "mpirun/srun");
-                }
-            }
+            if (!opt->mpi)
+                if (const auto launched = launcherRank(); launched && launched->size > 1)
+                    throwInvalid("started as one of " + std::to_string(launched->size) +
+                                 " MPI ranks (" + launched->variable +
+                                 ") without --mpi: add --mpi, or run it without mpirun/srun");
             opt->command = commandLine();
             if (opt->command.empty()) // no /proc: the options that decide what runs
                 opt->command =

@@ -2,11 +2,14 @@
 // turns errors into a one-line message and an exit code.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
 #include "cli/FillCorrelationsCommand.hpp"
 #include "cli/FitCommand.hpp"
 #include "cli/InvertCommand.hpp"
+#include "cli/LauncherRank.hpp"
 #include "cli/QueryCommand.hpp"
 #include "cli/ReportCommand.hpp"
 #include "cli/RunCommand.hpp"
@@ -16,6 +19,26 @@
 #include "cli/TopUpCommand.hpp"
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
+
+namespace {
+
+// An option of argv that `command` does not know. CLI11 checks for missing required arguments
+// before unknown ones, so `run --bogus` would say "files is required".
+std::string unknownOption(const CLI::App& command, int argc, char** argv) {
+    for (int i = 2; i < argc; ++i) {
+        const std::string token = argv[i];
+        if (token == "--") break;
+        if (token.size() < 2 || token[0] != '-') continue;
+        char* end = nullptr;
+        std::strtod(token.c_str(), &end);
+        if (*end == '\0') continue; // a negative number, an option's value
+        const std::string name = token.substr(0, token.find('='));
+        if (command.get_option_no_throw(name) == nullptr) return name;
+    }
+    return {};
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"jamsweep: parameter sweeps of sheared frictionless granular packings"};
@@ -47,6 +70,10 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    // Started by mpirun or srun, every rank parses the same arguments: an error in them is the
+    // same on each, and rank 0 alone says it (each rank still exits with its code).
+    const auto launched = jamsweep::cli::launcherRank();
+    const bool quiet_rank = launched && launched->rank != 0;
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -56,10 +83,18 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
+        std::string message = e.what();
+        if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && argc > 1)
+            if (const std::string unknown = unknownOption(*app.get_subcommand(argv[1]), argc, argv);
+                !unknown.empty())
+                message = "The following argument was not expected: " + unknown;
+        if (!quiet_rank) std::fprintf(stderr, "jamsweep: error: %s\n", message.c_str());
         return 2;
     } catch (const jamsweep::Error& e) {
-        std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
+        // Bad input (exit 2) is the arguments' or the files', alike on every rank; any other
+        // error may be this rank's own and is always said.
+        if (!(quiet_rank && e.code() == jamsweep::ErrorCode::InvalidInput))
+            std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
         return e.exitCode();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "jamsweep: internal error: %s\n", e.what());

@@ -1662,6 +1662,22 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheCommandsThereAre) {
     EXPECT_EQ(sh("query --help").exit_code, 0);
 }
 
+// An unknown option is named even where a required argument is missing too (CLI11 checks those
+// first: `run --bogus` said "files is required"); a negative number is an option's value.
+TEST(Cli, AnUnknownOptionIsNamedBeforeAMissingArgument) {
+    for (const char* args : {"run --bogus", "resume --threads 2 -x", "slurm --bogus=1"}) {
+        const Outcome o = sh(args);
+        EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
+        EXPECT_EQ(lines(o.out), 1) << args << ": " << o.out;
+        EXPECT_NE(o.out.find("The following argument was not expected: -"), std::string::npos)
+            << args << ": " << o.out;
+    }
+    const Outcome missing = sh("run --threads 2");
+    EXPECT_EQ(missing.exit_code, 2) << missing.out;
+    EXPECT_NE(missing.out.find("files is required"), std::string::npos) << missing.out;
+    EXPECT_EQ(sh("query --nu-min -0.5").out.find("not expected"), std::string::npos);
+}
+
 // The commands status suggests are shell words: a campaign in a directory with a space (and a
 // quote) is quoted, and the suggestion pasted back into a shell runs it.
 TEST(StatusCommand, TheCommandItSuggestsRunsAsPastedForAPathWithASpace) {

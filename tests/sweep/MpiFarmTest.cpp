@@ -25,6 +25,13 @@ using test::waitExit;
 
 namespace {
 
+std::size_t occurrences(const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+        ++n;
+    return n;
+}
+
 // Eight short tasks at N = 256: the bitwise comparison.
 const char* kSmall = R"toml(
 [campaign]
@@ -443,4 +450,30 @@ TEST(MpiFarm, RanksWithoutMpiAreRefusedBeforeAnythingIsWritten) {
               std::string::npos)
         << log;
     EXPECT_FALSE(fs::exists(dir / "mpi-stop.sqlite")) << log;
+    // Said once, by rank 0: every rank has the same arguments.
+    EXPECT_EQ(occurrences(log, "jamsweep: error:"), 1) << log;
+}
+
+// An error in the arguments is the same on every rank: rank 0 alone prints it, and every rank
+// exits with its code.
+TEST(MpiFarm, AnArgumentErrorIsPrintedOnceNotPerRank) {
+    const fs::path dir = makeCampaign("bad-argument", kStopRace);
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"run", "--bogus", "--mpi"},
+          std::vector<std::string>{"run", (dir / "c.toml").string(), "--mpi", "--heartbeat-timeout",
+                                   "-5"}}) {
+        std::vector<std::string> command = {
+            JAMSWEEP_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "3", JAMSWEEP_BINARY};
+        command.insert(command.end(), args.begin(), args.end());
+        const fs::path log_file = dir / ("log-" + std::to_string(args.size()) + ".txt");
+        const pid_t job = test::spawnProcess(command, log_file);
+        EXPECT_NE(test::waitExitWithin(job, 60.0, log_file), 0);
+        const std::string log = slurp(log_file);
+        EXPECT_EQ(occurrences(log, "jamsweep: error:"), 1) << log;
+        EXPECT_NE(log.find(args[1] == "--bogus" ? "not expected: --bogus"
+                                                : "--heartbeat-timeout: must be a positive"),
+                  std::string::npos)
+            << log;
+    }
+    EXPECT_FALSE(fs::exists(dir / "mpi-stop.sqlite"));
 }
