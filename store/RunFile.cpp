@@ -128,6 +128,24 @@ std::mutex& hdf5Mutex() {
     return mutex;
 }
 
+// HDF5's automatic error printing off while this store calls it (its failures become Error, with
+// their own message), and whatever handler the process had put back afterwards: the handler is
+// the library's, shared with any other HDF5 user in the process. Taken under hdf5Mutex().
+class QuietHdf5Errors {
+public:
+    QuietHdf5Errors() {
+        H5Eget_auto2(H5E_DEFAULT, &m_function, &m_data);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, m_function, m_data); }
+    QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+    QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+private:
+    H5E_auto2_t m_function = nullptr;
+    void* m_data = nullptr;
+};
+
 template <class T>
 struct Hdf5Type;
 template <>
@@ -859,7 +877,7 @@ void RunFile::write(const std::filesystem::path& path, const RunParameters& para
             throw Failure("cannot create directory " + directory.string() + ": " + ec.message());
         {
             const std::lock_guard lock(hdf5Mutex());
-            H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported as Error
+            const QuietHdf5Errors quiet; // errors are reported as Error
             writeHdf5(temporary, params, series, checkpoint);
         }
         // Data on disk before the rename, so the name never points at a partial file.
@@ -898,7 +916,7 @@ auto readLocked(const std::filesystem::path& path, Read read) {
         throw Error(ErrorCode::Storage, path.string() + ": not a regular file");
     try {
         const std::lock_guard lock(hdf5Mutex());
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+        const QuietHdf5Errors quiet;
         return read(path);
     } catch (const Failure& f) {
         throw Error(ErrorCode::Storage, path.string() + ": " + f.what());

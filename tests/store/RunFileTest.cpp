@@ -414,6 +414,48 @@ TEST_F(RunFileTest, AFileThatIsNotHdf5IsAStorageErrorAndUntouched) {
     EXPECT_EQ(fileBytes(path), before);
 }
 
+// The store silences HDF5's error printing only while it calls HDF5: a handler the process set
+// is neither called for the store's failures nor replaced by them.
+namespace {
+herr_t countingHandler(hid_t, void* calls) {
+    ++*static_cast<int*>(calls);
+    return 0;
+}
+} // namespace
+
+TEST_F(RunFileTest, TheProcesssHdf5ErrorHandlerIsKeptAndNotCalled) {
+    H5E_auto2_t before_function = nullptr;
+    void* before_data = nullptr;
+    H5Eget_auto2(H5E_DEFAULT, &before_function, &before_data);
+    int calls = 0;
+    H5Eset_auto2(H5E_DEFAULT, countingHandler, &calls);
+    const fs::path path = m_dir / "garbage-handler.h5";
+    std::ofstream(path) << "this is not an HDF5 file\n" << std::string(4096, '#');
+    expectStorageError(path, "not an HDF5 file");
+    // A write whose H5Fcreate fails: a directory where its temporary file would go.
+    const fs::path blocked = m_dir / "blocked.h5";
+    fs::create_directory(m_dir / ("blocked.h5.tmp." + std::to_string(::getpid())));
+    try {
+        RunFile::write(blocked, someParameters(), TimeSeries{}, nullptr);
+        ADD_FAILURE() << "written over a directory";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::Storage) << e.what();
+        EXPECT_NE(std::string(e.what()).find("blocked.h5: cannot create"), std::string::npos)
+            << e.what(); // HDF5's H5Fcreate, not a check before it
+    }
+    EXPECT_FALSE(fs::exists(blocked));
+    EXPECT_EQ(calls, 0) << "the store's own failures are not printed";
+    H5E_auto2_t function = nullptr;
+    void* data = nullptr;
+    H5Eget_auto2(H5E_DEFAULT, &function, &data);
+    EXPECT_EQ(function, &countingHandler) << "the process's handler is back";
+    EXPECT_EQ(data, &calls);
+    // And it is HDF5's handler indeed: a failure outside the store reaches it.
+    EXPECT_LT(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), 0);
+    EXPECT_GT(calls, 0);
+    H5Eset_auto2(H5E_DEFAULT, before_function, before_data);
+}
+
 TEST_F(RunFileTest, ATruncatedFileIsAStorageErrorAndUntouched) {
     const EngineRun& run = engineRun();
     const fs::path whole = m_dir / "whole.h5";
