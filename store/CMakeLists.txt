@@ -1,5 +1,7 @@
 add_library(jamsweep_store
     Database.cpp
+    Statement.cpp
+    Transaction.cpp
     ProcessLock.cpp
     ProcessLog.cpp
     ProcessRecord.cpp

@@ -1,4 +1,5 @@
 #include "store/ProcessRecord.hpp"
+#include "store/Transaction.hpp"
 
 #include "store/UtcTime.hpp"
 

@@ -1,5 +1,6 @@
 #include "store/ResultStore.hpp"
 #include "store/RunsDirectory.hpp"
+#include "store/Transaction.hpp"
 #include "store/UtcTime.hpp"
 
 #include <sqlite3.h>

@@ -16,6 +16,7 @@
 #include "engine/Error.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
+#include "store/Transaction.hpp"
 #include "store/TaskListing.hpp"
 #include "store/TaskQueries.hpp"
 
