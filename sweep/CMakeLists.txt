@@ -6,6 +6,7 @@ add_library(jamsweep_sweep
     FarmMessage.cpp
     Progress.cpp
     Scheduler.cpp
+    SweepReport.cpp
     TaskIdentity.cpp
     TaskOrder.cpp
     TaskRunner.cpp)
