@@ -1,4 +1,5 @@
 #include "analysis/TopUpPlan.hpp"
+#include "analysis/NumberText.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,12 +26,6 @@ std::size_t TopUpPlan::pointsWithNewRuns() const {
 }
 
 namespace {
-
-std::string number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
 
 std::string strains(double equilibrate, double production) {
     char buf[96];
@@ -97,9 +92,9 @@ TopUpPlan planTopUp(const std::vector<ResultRecord>& all_records,
     for (const ResultRecord& r : all_records)
         if (r.task_hash.empty() || seen.insert(r.task_hash).second) records.push_back(r);
     if (!(o.target > 0.0 && o.target < 1.0))
-        throwInvalid("target: a relative error in (0, 1) is needed, got " + number(o.target));
+        throwInvalid("target: a relative error in (0, 1) is needed, got " + numberText(o.target));
     if (!(o.safety >= 1.0 && std::isfinite(o.safety)))
-        throwInvalid("safety: a factor >= 1 is needed, got " + number(o.safety));
+        throwInvalid("safety: a factor >= 1 is needed, got " + numberText(o.safety));
     if (o.max_new_runs < 1)
         throwInvalid("max-new: at least 1 new run per point, got " +
                      std::to_string(o.max_new_runs));
