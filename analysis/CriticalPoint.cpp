@@ -1,4 +1,5 @@
 #include "analysis/CriticalPoint.hpp"
+#include "analysis/ErrorFromVariance.hpp"
 #include "analysis/NumberText.hpp"
 
 #include <algorithm>
@@ -136,7 +137,7 @@ Crossing crossingOnShapes(const std::vector<FlowCurveShape>& s, int neighbourhoo
     c.found = true;
     c.nu = f.x0 + d;
     const double var = (f.cov(0, 0) + d * d * f.cov(1, 1) + 2.0 * d * f.cov(0, 1)) / (b * b);
-    c.nu_err = std::sqrt(std::max(0.0, var));
+    c.nu_err = errorFromVariance(var);
     return c;
 }
 
@@ -203,9 +204,8 @@ PhiRelation phiFromExponents(double alpha, double alpha_err, double beta, double
     r.phi = 2.0 * (alpha - beta) / d;
     const double ga = 2.0 / d;
     const double gb = 2.0 * (alpha - 2.0) / (d * d);
-    r.error =
-        std::sqrt(std::max(0.0, ga * ga * alpha_err * alpha_err + gb * gb * beta_err * beta_err +
-                                    2.0 * ga * gb * covariance));
+    r.error = errorFromVariance(ga * ga * alpha_err * alpha_err + gb * gb * beta_err * beta_err +
+                                2.0 * ga * gb * covariance);
     return r;
 }
 

@@ -35,8 +35,15 @@ std::vector<DirectComparison> compareDirect(const std::vector<DirectPoint>& dire
                 c.note = "inversion " + std::string(statusName(p.status)) + ": " + p.note;
                 break;
             }
-            if (!(std::isfinite(d.nu.error) && std::isfinite(p.nu_err))) {
-                c.note = "the direct run has no error for nu";
+            // A deviation is in units of both errors: without one of them it is no number.
+            if (!std::isfinite(d.nu.error) || !std::isfinite(c.friction.error)) {
+                c.note = std::isfinite(d.nu.error) ? "the direct run has no error for sigma/p"
+                                                   : "the direct run has no error for nu";
+                break;
+            }
+            if (!std::isfinite(p.nu_err) || !std::isfinite(p.friction_err)) {
+                c.note = std::isfinite(p.nu_err) ? "the inversion has no error for sigma/p"
+                                                 : "the inversion has no error for nu";
                 break;
             }
             c.compared = true;

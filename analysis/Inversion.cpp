@@ -1,4 +1,5 @@
 #include "analysis/Inversion.hpp"
+#include "analysis/ErrorFromVariance.hpp"
 #include "analysis/NumberText.hpp"
 
 #include <algorithm>
@@ -167,9 +168,8 @@ std::vector<InversionPoint> invertAtPressure(const ModelTable& table, double pi_
         const double c = rho_at * e_sigma * e_pi;
         const std::size_t j = bracket(nu, r.nu);
         if (has_rho[j] > 0.0 && has_rho[j + 1] > 0.0) r.sigma_pi_corr = rho_at;
-        const double rel_s =
-            std::sqrt(std::max(0.0, e_sigma * e_sigma + std::pow(s_slope * stat, 2) +
-                                        m_interp * m_interp - 2.0 * (s_slope / slope) * c));
+        const double rel_s = errorFromVariance(e_sigma * e_sigma + std::pow(s_slope * stat, 2) +
+                                               m_interp * m_interp - 2.0 * (s_slope / slope) * c);
         r.friction = std::exp(log_m);
         r.sigma = r.friction * pi_target;
         r.sigma_err = r.sigma * rel_s;

@@ -1,4 +1,5 @@
 #include "analysis/StatePoint.hpp"
+#include "analysis/ErrorFromVariance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +55,7 @@ ValueError DirectPoint::friction() const {
     const double f = sigma.value / pi.value;
     const double es = sigma.error / sigma.value, ep = pi.error / pi.value;
     const double rho = std::isfinite(sigma_pi_corr) ? sigma_pi_corr : 0.0;
-    return {f, std::abs(f) * std::sqrt(std::max(0.0, es * es + ep * ep - 2.0 * rho * es * ep))};
+    return {f, std::abs(f) * errorFromVariance(es * es + ep * ep - 2.0 * rho * es * ep)};
 }
 
 ValueError DirectPoint::inertial() const {

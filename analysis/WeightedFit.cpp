@@ -1,4 +1,5 @@
 #include "analysis/WeightedFit.hpp"
+#include "analysis/ErrorFromVariance.hpp"
 
 #include <cmath>
 #include <string>
@@ -26,7 +27,7 @@ double PolynomialFit::valueError(double x) const {
     double p = 1.0;
     for (Eigen::Index k = 0; k < coef.size(); ++k, p *= x - x0)
         g[k] = p;
-    return std::sqrt(std::max(0.0, g.dot(cov * g)));
+    return errorFromVariance(g.dot(cov * g));
 }
 
 PolynomialFit fitPolynomial(const std::vector<double>& x, const std::vector<double>& y,
@@ -82,7 +83,7 @@ LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y,
     l.slope_err = std::sqrt(p.cov(1, 1));
     // a = c0 - c1 x0: var(a) = var(c0) + x0^2 var(c1) - 2 x0 cov(c0, c1)
     l.intercept_err =
-        std::sqrt(std::max(0.0, p.cov(0, 0) + p.x0 * p.x0 * p.cov(1, 1) - 2 * p.x0 * p.cov(0, 1)));
+        errorFromVariance(p.cov(0, 0) + p.x0 * p.x0 * p.cov(1, 1) - 2 * p.x0 * p.cov(0, 1));
     l.covariance = p.cov(0, 1) - p.x0 * p.cov(1, 1);
     l.chi2 = p.chi2;
     l.dof = p.dof;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -292,17 +292,27 @@ void addQueryCommand(CLI::App& app) {
                                   scaled(opt->gamma_min, lo),
                                   scaled(opt->gamma_max, hi)};
         Table table;
-        std::set<std::pair<std::string, std::string>> seen; // (campaign, task hash)
+        // (campaign, task hash): the same task in two copies of a database. A copy can lag
+        // (a snapshot taken before fill-correlations filled sigma_pi_corr): the row with more
+        // values is kept, whichever database came first.
+        std::map<std::pair<std::string, std::string>, std::size_t> row_of;
+        auto known = [](const std::vector<Cell>& row) {
+            return std::count_if(row.begin(), row.end(),
+                                 [](const Cell& c) { return c.type != SQLITE_NULL; });
+        };
         for (ResultStore& store : stores) {
-            // task_hash, read but not shown, is the same task in two copies of a database.
-            auto st = selectResults(store, filter);
+            auto st = selectResults(store, filter); // task_hash last, read but not shown
             Table part = readTable(st, 1);
             table.names = part.names;
-            for (auto& row : part.rows)
-                if (seen.emplace(row[0].s, row.back().s).second) {
-                    row.pop_back();
+            for (auto& row : part.rows) {
+                const auto [it, added] =
+                    row_of.emplace(std::pair{row[0].s, row.back().s}, table.rows.size());
+                row.pop_back();
+                if (added)
                     table.rows.push_back(std::move(row));
-                }
+                else if (known(row) > known(table.rows[it->second]))
+                    table.rows[it->second] = std::move(row);
+            }
         }
         // Campaign, law, nu, Gamma, seed, as one database's rows are ordered.
         std::stable_sort(table.rows.begin(), table.rows.end(), [](const auto& a, const auto& b) {

@@ -1,10 +1,12 @@
 // jamsweep command-line front end. Library code throws jamsweep::Error; this is the one place that
 // turns errors into a one-line message and an exit code.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "cli/FillCorrelationsCommand.hpp"
 #include "cli/FitCommand.hpp"
@@ -19,26 +21,6 @@
 #include "cli/TopUpCommand.hpp"
 #include "engine/Error.hpp"
 #include "jamsweep_version.hpp"
-
-namespace {
-
-// An option of argv that `command` does not know. CLI11 checks for missing required arguments
-// before unknown ones, so `run --bogus` would say "files is required".
-std::string unknownOption(const CLI::App& command, int argc, char** argv) {
-    for (int i = 2; i < argc; ++i) {
-        const std::string token = argv[i];
-        if (token == "--") break;
-        if (token.size() < 2 || token[0] != '-') continue;
-        char* end = nullptr;
-        std::strtod(token.c_str(), &end);
-        if (*end == '\0') continue; // a negative number, an option's value
-        const std::string name = token.substr(0, token.find('='));
-        if (command.get_option_no_throw(name) == nullptr) return name;
-    }
-    return {};
-}
-
-} // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"jamsweep: parameter sweeps of sheared frictionless granular packings"};
@@ -71,9 +53,16 @@ int main(int argc, char** argv) {
         }
     }
     // Started by mpirun or srun, every rank parses the same arguments: an error in them is the
-    // same on each, and rank 0 alone says it (each rank still exits with its code).
+    // same on each, and rank 0 alone says it. The others exit with the same code, but only after
+    // a pause: a launcher ends the whole job at the first non-zero exit, and a rank that left
+    // first could take rank 0 down before its message was out. Rank 0 exits at once, and the
+    // launcher then ends the waiting ranks.
     const auto launched = jamsweep::cli::launcherRank();
     const bool quiet_rank = launched && launched->rank != 0;
+    auto quietExit = [](int code) {
+        std::this_thread::sleep_for(std::chrono::seconds(10));
+        return code;
+    };
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -83,18 +72,23 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
+        // CLI11 checks for missing required arguments before unknown ones (`run --bogus` would
+        // say "files is required"), but it has set the unknown ones aside by then.
         std::string message = e.what();
-        if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && argc > 1)
-            if (const std::string unknown = unknownOption(*app.get_subcommand(argv[1]), argc, argv);
-                !unknown.empty())
-                message = "The following argument was not expected: " + unknown;
-        if (!quiet_rank) std::fprintf(stderr, "jamsweep: error: %s\n", message.c_str());
+        if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr)
+            if (const std::vector<std::string> extras = app.remaining(true); !extras.empty())
+                message = "The following argument was not expected: " + extras.front();
+        if (quiet_rank) return quietExit(2);
+        std::fprintf(stderr, "jamsweep: error: %s\n", message.c_str());
         return 2;
     } catch (const jamsweep::Error& e) {
-        // Bad input (exit 2) is the arguments' or the files', alike on every rank; any other
-        // error may be this rank's own and is always said.
-        if (!(quiet_rank && e.code() == jamsweep::ErrorCode::InvalidInput))
-            std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
+        // run's bad input (exit 2) is its arguments', alike on every rank (its workers read no
+        // files). Any other error may be this rank's own (a node-local path) and is always said.
+        const bool run =
+            argc > 1 && (std::string(argv[1]) == "run" || std::string(argv[1]) == "resume");
+        if (quiet_rank && run && e.code() == jamsweep::ErrorCode::InvalidInput)
+            return quietExit(e.exitCode());
+        std::fprintf(stderr, "jamsweep: error: %s\n", e.what());
         return e.exitCode();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "jamsweep: internal error: %s\n", e.what());

@@ -93,11 +93,12 @@ if ((background == 1)); then
   # Every descriptor of the background process, the subshell's included, goes to the log or to
   # /dev/null: one left on the caller's stdout would keep `... | tail` or an ssh session open
   # until the campaigns end. setsid: a signal to the caller's process group (a job runner that
-  # kills the group when its command ends) must not stop the campaign; stop it with kill -TERM PID.
+  # kills the group when its command ends) must not stop the campaign. (A non-interactive bash:
+  # the subshell leads no process group, so setsid does not fork and $! is the campaign.)
   (cd campaigns && exec setsid nohup nice -n 15 "$bin" run "${open[@]}" --threads "$threads" \
     --order shortest-first) >> "$log" 2>&1 < /dev/null &
   pid=$!
-  echo "reproduce-paper: started ${open[*]} (log $log)" >&2
+  echo "reproduce-paper: started ${open[*]} as process $pid (log $log; stop it with kill -TERM $pid)" >&2
   # The databases go to docs/results/ every 20 minutes while it runs (and once when it ends): a
   # machine lost before the next --report-only still leaves them in the working tree.
   setsid nohup scripts/snapshot-results.sh --every 1200 --while "$pid" "${all[@]}" \

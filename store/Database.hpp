@@ -5,7 +5,6 @@
 // extended result code.
 #include <cstdint>
 #include <filesystem>
-#include <optional>
 #include <string>
 
 #include "store/Statement.hpp"

@@ -133,17 +133,21 @@ std::mutex& hdf5Mutex() {
 // the library's, shared with any other HDF5 user in the process. Taken under hdf5Mutex().
 class QuietHdf5Errors {
 public:
-    QuietHdf5Errors() {
-        H5Eget_auto2(H5E_DEFAULT, &m_function, &m_data);
+    // A handler HDF5 cannot return (one installed with H5Eset_auto1) is left off afterwards:
+    // restoring "none" would be no better.
+    QuietHdf5Errors() : m_saved(H5Eget_auto2(H5E_DEFAULT, &m_function, &m_data) >= 0) {
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     }
-    ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, m_function, m_data); }
+    ~QuietHdf5Errors() {
+        if (m_saved) H5Eset_auto2(H5E_DEFAULT, m_function, m_data);
+    }
     QuietHdf5Errors(const QuietHdf5Errors&) = delete;
     QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
 
 private:
     H5E_auto2_t m_function = nullptr;
     void* m_data = nullptr;
+    bool m_saved;
 };
 
 template <class T>

@@ -67,6 +67,18 @@ TEST(DirectComparison, EachDirectRunIsListedWithWhyItIsNotCompared) {
     const auto c = compareDirect({no_error}, {inverted(1e-3, 1e-4)});
     EXPECT_FALSE(c.front().compared);
     EXPECT_EQ(c.front().note, "the direct run has no error for nu");
+    DirectPoint no_sigma_error = direct(1e-3, 1e-4);
+    no_sigma_error.sigma.error = std::nan("");
+    EXPECT_EQ(compareDirect({no_sigma_error}, {inverted(1e-3, 1e-4)}).front().note,
+              "the direct run has no error for sigma/p");
+    for (const bool nu : {true, false}) {
+        InversionPoint p = inverted(1e-3, 1e-4);
+        (nu ? p.nu_err : p.friction_err) = std::nan("");
+        const auto one = compareDirect({direct(1e-3, 1e-4)}, {p});
+        EXPECT_FALSE(one.front().compared);
+        EXPECT_EQ(one.front().note, nu ? "the inversion has no error for nu"
+                                       : "the inversion has no error for sigma/p");
+    }
     // Every direct run gets a row, in order, compared or not; the pair found is the one at its own
     // Pi* and Gamma among several.
     const auto all =

@@ -105,4 +105,10 @@ TEST(StatePoint, ADirectRunsFrictionErrorUsesItsSigmaPiCorrelation) {
     d.sigma_pi_corr = 1.0;
     d.sigma.error = 0.004; // fully correlated, equal relative errors: sigma/p is exact
     EXPECT_NEAR(d.friction().error, 0.0, 1e-12);
+    // An unknown error stays unknown (std::max(0.0, NaN) made it 0: a perfect sigma/p).
+    d.sigma.error = std::nan("");
+    EXPECT_TRUE(std::isnan(d.friction().error));
+    d.sigma.error = 0.004;
+    d.pi.error = std::nan("");
+    EXPECT_TRUE(std::isnan(d.friction().error));
 }

@@ -423,7 +423,8 @@ TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
 }
 
 // Several databases are one table, in one order; a task in a database and in its copy (a
-// snapshot beside the working one) is one row; a missing one is an error before any row.
+// snapshot beside the working one) is one row, the fuller of the two; a missing one is an error
+// before any row.
 TEST(QueryCommand, SeveralDatabasesAreOneTable) {
     const fs::path dir = smallCampaign();
     const fs::path d = freshDir("several-query");
@@ -435,7 +436,15 @@ TEST(QueryCommand, SeveralDatabasesAreOneTable) {
     ASSERT_EQ(sh("run " + (d / "other.toml").string() + " --threads 2").exit_code, 0);
     const std::string small = (dir / "small.sqlite").string(), copy = (d / "copy.sqlite").string(),
                       other_db = (d / "other.sqlite").string();
-    const Outcome all = sh("query " + small + " " + copy + " " + other_db + " --format csv");
+    // The copy lags: a snapshot taken before fill-correlations filled its correlations. Given
+    // first, its rows still give way to the fuller ones.
+    {
+        jamsweep::sql::Database lagging(d / "copy.sqlite",
+                                        jamsweep::sql::Database::Mode::ReadWrite);
+        lagging.exec("UPDATE task_results SET sigma_pi_corr = NULL");
+        ASSERT_EQ(lagging.changes(), 4);
+    }
+    const Outcome all = sh("query " + copy + " " + small + " " + other_db + " --format csv");
     ASSERT_EQ(all.exit_code, 0) << all.out;
     EXPECT_EQ(lines(all.out), 7) << all.out; // header, small's 4 once, other's 2
     // Ordered by campaign, then nu and Gamma: other's rows first although its database is last.
@@ -1663,19 +1672,24 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheCommandsThereAre) {
 }
 
 // An unknown option is named even where a required argument is missing too (CLI11 checks those
-// first: `run --bogus` said "files is required"); a negative number is an option's value.
+// first: `run --bogus` said "files is required"), before the command too; a value that begins
+// with '-' is the option's, not an unknown option.
 TEST(Cli, AnUnknownOptionIsNamedBeforeAMissingArgument) {
-    for (const char* args : {"run --bogus", "resume --threads 2 -x", "slurm --bogus=1"}) {
+    for (const char* args : {"run --bogus", "resume --threads 2 -x", "slurm --bogus=1", "--bogus",
+                             "--threads 4 run"}) {
         const Outcome o = sh(args);
         EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
         EXPECT_EQ(lines(o.out), 1) << args << ": " << o.out;
         EXPECT_NE(o.out.find("The following argument was not expected: -"), std::string::npos)
             << args << ": " << o.out;
     }
-    const Outcome missing = sh("run --threads 2");
-    EXPECT_EQ(missing.exit_code, 2) << missing.out;
-    EXPECT_NE(missing.out.find("files is required"), std::string::npos) << missing.out;
-    EXPECT_EQ(sh("query --nu-min -0.5").out.find("not expected"), std::string::npos);
+    for (const char* args : {"run --threads 2", "run --db -x.sqlite"}) {
+        const Outcome missing = sh(args);
+        EXPECT_EQ(missing.exit_code, 2) << args << ": " << missing.out;
+        EXPECT_EQ(lines(missing.out), 1) << args << ": " << missing.out;
+        EXPECT_NE(missing.out.find("files is required"), std::string::npos)
+            << args << ": " << missing.out;
+    }
 }
 
 // The commands status suggests are shell words: a campaign in a directory with a space (and a

@@ -16,9 +16,9 @@
 #include "engine/Error.hpp"
 #include "store/ResultReader.hpp"
 #include "store/ResultStore.hpp"
-#include "store/Transaction.hpp"
 #include "store/TaskListing.hpp"
 #include "store/TaskQueries.hpp"
+#include "store/Transaction.hpp"
 
 using namespace jamsweep;
 namespace fs = std::filesystem;
@@ -519,6 +519,15 @@ TEST(ResultStore, MigratesAVersion1DatabaseInPlaceWhenOpenedForWriting) {
 TEST(ResultStore, ReadsAVersion1DatabaseWithoutChangingIt) {
     const fs::path db = test::freshStoreDir("readv1") / "old.sqlite";
     writeV1Database(db);
+    {
+        // A failed task beside the finished one, for status's questions below.
+        sql::Database d(db, sql::Database::Mode::ReadWrite);
+        d.exec("INSERT INTO tasks(id, key, hash, law, n, eta, dt, skin, equilibrate_strain, "
+               "production_strain, nu, gamma, seed, status, attempts, error, cost, run_file, "
+               "created_at) VALUES (2, 'k-bad', 'h-bad', 'linear', 1728, 1, 0.05, 0.2, 2, 5, "
+               "0.66, 0.01, 3, 'failed', 1, 'blew up', 1e9, 'h-bad.h5', 'then');"
+               "INSERT INTO campaign_tasks VALUES (1, 2);");
+    }
     const std::string before = readBytes(db);
     {
         ResultStore store = ResultStore::openForReading(db);
@@ -536,7 +545,12 @@ TEST(ResultStore, ReadsAVersion1DatabaseWithoutChangingIt) {
         ASSERT_TRUE(t.has_value());
         EXPECT_EQ(t->point.label, "nu");
         EXPECT_DOUBLE_EQ(t->point.value, 0.64);
-        EXPECT_TRUE(failedTasks(store, 10, "Pi").empty());
+        const auto failed = failedTasks(store, 10, "Pi");
+        ASSERT_EQ(failed.size(), 1u);
+        EXPECT_EQ(failed[0].point.label, "nu");
+        EXPECT_DOUBLE_EQ(failed[0].point.value, 0.66);
+        EXPECT_EQ(failed[0].point.seed, 3);
+        EXPECT_EQ(failed[0].error, "blew up");
         EXPECT_EQ(doneTaskCount(store), 1);
     }
     EXPECT_EQ(readBytes(db), before);

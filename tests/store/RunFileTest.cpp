@@ -421,14 +421,29 @@ herr_t countingHandler(hid_t, void* calls) {
     ++*static_cast<int*>(calls);
     return 0;
 }
+
+// The test's handler while it lives, the earlier one back however the test ends.
+class CountingHdf5Handler {
+public:
+    CountingHdf5Handler() {
+        H5Eget_auto2(H5E_DEFAULT, &m_before_function, &m_before_data);
+        H5Eset_auto2(H5E_DEFAULT, countingHandler, &m_calls);
+    }
+    ~CountingHdf5Handler() { H5Eset_auto2(H5E_DEFAULT, m_before_function, m_before_data); }
+    CountingHdf5Handler(const CountingHdf5Handler&) = delete;
+    CountingHdf5Handler& operator=(const CountingHdf5Handler&) = delete;
+    int calls() const { return m_calls; }
+    const void* data() const { return &m_calls; }
+
+private:
+    H5E_auto2_t m_before_function = nullptr;
+    void* m_before_data = nullptr;
+    int m_calls = 0;
+};
 } // namespace
 
 TEST_F(RunFileTest, TheProcesssHdf5ErrorHandlerIsKeptAndNotCalled) {
-    H5E_auto2_t before_function = nullptr;
-    void* before_data = nullptr;
-    H5Eget_auto2(H5E_DEFAULT, &before_function, &before_data);
-    int calls = 0;
-    H5Eset_auto2(H5E_DEFAULT, countingHandler, &calls);
+    const CountingHdf5Handler handler;
     const fs::path path = m_dir / "garbage-handler.h5";
     std::ofstream(path) << "this is not an HDF5 file\n" << std::string(4096, '#');
     expectStorageError(path, "not an HDF5 file");
@@ -444,16 +459,15 @@ TEST_F(RunFileTest, TheProcesssHdf5ErrorHandlerIsKeptAndNotCalled) {
             << e.what(); // HDF5's H5Fcreate, not a check before it
     }
     EXPECT_FALSE(fs::exists(blocked));
-    EXPECT_EQ(calls, 0) << "the store's own failures are not printed";
+    EXPECT_EQ(handler.calls(), 0) << "the store's own failures are not printed";
     H5E_auto2_t function = nullptr;
     void* data = nullptr;
     H5Eget_auto2(H5E_DEFAULT, &function, &data);
     EXPECT_EQ(function, &countingHandler) << "the process's handler is back";
-    EXPECT_EQ(data, &calls);
+    EXPECT_EQ(data, handler.data());
     // And it is HDF5's handler indeed: a failure outside the store reaches it.
     EXPECT_LT(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), 0);
-    EXPECT_GT(calls, 0);
-    H5Eset_auto2(H5E_DEFAULT, before_function, before_data);
+    EXPECT_GT(handler.calls(), 0);
 }
 
 TEST_F(RunFileTest, ATruncatedFileIsAStorageErrorAndUntouched) {
