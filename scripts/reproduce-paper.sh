@@ -98,6 +98,17 @@ if ((background == 1)); then
   (cd campaigns && exec setsid nohup nice -n 15 "$bin" run "${open[@]}" --threads "$threads" \
     --order shortest-first) >> "$log" 2>&1 < /dev/null &
   pid=$!
+  # A new session is a scheduling group of its own where the kernel groups by session
+  # (sched_autogroup): nice then ranks threads only inside the group, and the group must be niced
+  # too, or the campaign takes half the machine from everything else.
+  # Only once setsid has run (the process leads its session), or it would nice the caller's group.
+  for _ in $(seq 50); do
+    [[ "$(ps -o sid= -p "$pid" 2> /dev/null | tr -d ' ')" == "$pid" ]] && break
+    sleep 0.1
+  done
+  if [[ "$(ps -o sid= -p "$pid" 2> /dev/null | tr -d ' ')" == "$pid" && -w /proc/$pid/autogroup ]]; then
+    echo 15 > "/proc/$pid/autogroup" 2> /dev/null || true
+  fi
   echo "reproduce-paper: started ${open[*]} as process $pid (log $log; stop it with kill -TERM $pid)" >&2
   # The databases go to docs/results/ every 20 minutes while it runs (and once when it ends): a
   # machine lost before the next --report-only still leaves them in the working tree.
