@@ -376,6 +376,121 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
                 particleSteps(all).c_str(), shellWord(c.path.string()).c_str(), db_option.c_str());
 }
 
+// The databases status reads and the campaign files it describes. --db is the database of the
+// campaign files given (as for query); databases named directly are read as well. A campaign file
+// whose database does not exist yet is not an error: it is described (its tasks and cost) after
+// the table, as an edited one is.
+struct StatusTargets {
+    std::vector<std::filesystem::path> databases;
+    std::vector<std::pair<Campaign, std::filesystem::path>> files;
+};
+
+StatusTargets statusTargets(const std::vector<std::string>& targets, const std::string& db) {
+    std::vector<std::filesystem::path> paths;
+    std::vector<std::pair<Campaign, std::filesystem::path>> files;
+    std::error_code ec;
+    std::set<std::filesystem::path> seen_files;
+    for (const std::string& t : targets) {
+        if (!isCampaignFile(t)) {
+            paths.push_back(resolveDatabase(t, ""));
+            continue;
+        }
+        Campaign c = loadCampaign(t);
+        if (!seen_files.insert(std::filesystem::weakly_canonical(c.path, ec)).second)
+            continue; // named twice
+        const std::filesystem::path where =
+            db.empty() ? defaultDatabasePath(c) : std::filesystem::path(db);
+        if (db.empty() && std::filesystem::exists(where, ec)) paths.push_back(where);
+        files.emplace_back(std::move(c), where);
+    }
+    // --db: the campaign files' database, described as not run yet when it is missing; with no
+    // campaign file a missing one is refused by the open, naming it.
+    if (!db.empty() && (files.empty() || std::filesystem::exists(db, ec)))
+        paths.insert(paths.begin(), db);
+    if (paths.empty() && files.empty())
+        paths.push_back(resolveDatabase("", "")); // throws: names what to give
+    return {distinctDatabases(paths), std::move(files)};
+}
+
+// A campaign's row: its counts (the particle-steps left less what checkpoints hold, plus the
+// failed tasks its next run retries), those retries, and its largest unfinished task.
+struct Row {
+    CampaignStatus s;
+    std::int64_t retry = 0;
+    double largest_left = 0.0; // particle-steps
+};
+
+struct StatusRows {
+    std::vector<Row> rows;
+    std::map<std::string, LawRate> wall_rates; // the finished tasks' wall-time rate per law
+    // unfinished tasks whose checkpoints hold some of their work (one in two campaigns once)
+    std::set<std::pair<std::string, std::int64_t>> partial;
+};
+
+StatusRows statusRows(std::vector<ResultStore>& stores) {
+    StatusRows out;
+    for (ResultStore& store : stores) {
+        const std::vector<StoredCampaign> stored = store.campaigns();
+        for (CampaignStatus s : store.status()) {
+            std::int64_t retry = 0;
+            double largest_left = 0.0;
+            for (const StoredCampaign& c : stored)
+                if (c.name == s.name) {
+                    const RetriableFailures again = retriable(store, c);
+                    s.remaining_cost += again.cost;
+                    retry = again.count;
+                    const OpenWork open = openWork(store, c);
+                    s.remaining_cost = std::max(0.0, s.remaining_cost - open.checkpointed_steps);
+                    largest_left = std::max(open.largest_left, again.largest);
+                    for (std::int64_t id : open.checkpointed)
+                        out.partial.insert({store.path().string(), id});
+                }
+            LawRate& w = out.wall_rates[s.law];
+            w.cost += s.done_cost, w.seconds += s.done_wall_s, w.tasks += s.done;
+            out.rows.push_back({s, retry, largest_left});
+        }
+    }
+    return out;
+}
+
+// The note under the table: what "left" counts and what the ETA assumes, with the rates it used.
+void printTableNote(std::int64_t total_retry, std::size_t partial, int cores,
+                    const char* cores_from, const RateMachine& where,
+                    const std::map<std::string, LawRate>& rates, bool any_wall) {
+    const std::string& machine = where.machine;
+    std::string measured;
+    for (const auto& [law, r] : rates) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "%s%s %.3g (%d task%s%s)", measured.empty() ? "" : ", ",
+                      law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s",
+                      r.here            ? " on it"
+                      : machine.empty() ? ""
+                                        : (", on any machine: " + std::to_string(r.tasks_here) +
+                                           " ran whole on this one")
+                                              .c_str());
+        measured += buf;
+    }
+    const std::string from_checkpoints =
+        partial > 0 ? ", less what the checkpoints of " + std::to_string(partial) + " of them hold"
+                    : ", counted whole (none has a checkpoint)";
+    std::printf(
+        "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
+        "core%s (%s), one task a core, at the particle-steps per CPU-second of the last %d "
+        "finished tasks of each law, on %s (%s) once it has run %d whole%s%s)\n",
+        total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
+                           " failed ones the next run retries (attempts below max_attempts)")
+                              .c_str()
+                        : "",
+        from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", cores_from, kRateTasks, where.label,
+        machine.empty() ? "unknown" : machine.c_str(), kRateTasksHere,
+        measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
+                           "on, and kept over a killed process from build 40c5ffa on)"
+                         : (": " + measured).c_str(),
+        any_wall ? "; * at the wall-time rate of the finished tasks of the law, too long if "
+                   "they shared their cores"
+                 : "");
+}
+
 } // namespace
 
 void addStatusCommand(CLI::App& app) {
@@ -392,34 +507,7 @@ void addStatusCommand(CLI::App& app) {
                     "campaigns now, else all of this machine's)")
         ->check(positiveInteger());
     cmd->callback([targets, db, threads]() {
-        // --db is the database of the campaign files given (as for query); databases named
-        // directly are read as well.
-        // A campaign file whose database does not exist yet is not an error: it is described
-        // (its tasks and cost) after the table, as an edited one is.
-        std::vector<std::filesystem::path> paths;
-        std::vector<std::pair<Campaign, std::filesystem::path>> files;
-        std::error_code ec;
-        std::set<std::filesystem::path> seen_files;
-        for (const std::string& t : *targets) {
-            if (!isCampaignFile(t)) {
-                paths.push_back(resolveDatabase(t, ""));
-                continue;
-            }
-            Campaign c = loadCampaign(t);
-            if (!seen_files.insert(std::filesystem::weakly_canonical(c.path, ec)).second)
-                continue; // named twice
-            const std::filesystem::path where =
-                db->empty() ? defaultDatabasePath(c) : std::filesystem::path(*db);
-            if (db->empty() && std::filesystem::exists(where, ec)) paths.push_back(where);
-            files.emplace_back(std::move(c), where);
-        }
-        // --db: the campaign files' database, described as not run yet when it is missing; with
-        // no campaign file a missing one is refused by the open below, naming it.
-        if (!db->empty() && (files.empty() || std::filesystem::exists(*db, ec)))
-            paths.insert(paths.begin(), *db);
-        if (paths.empty() && files.empty())
-            paths.push_back(resolveDatabase("", "")); // throws: names what to give
-        paths = distinctDatabases(paths);
+        auto [paths, files] = statusTargets(*targets, *db);
         // Open them all first, so a bad one is refused before anything is printed.
         std::vector<ResultStore> stores;
         for (const std::filesystem::path& path : paths)
@@ -441,41 +529,11 @@ void addStatusCommand(CLI::App& app) {
                                                      : "this machine's";
         const std::map<std::string, LawRate> rates = lawRates(stores, machine);
         // Every campaign first (the fallback rate pools the finished tasks of each law).
-        struct Row {
-            CampaignStatus s;
-            std::int64_t retry = 0;
-            double largest_left = 0.0; // particle-steps of its largest unfinished task
-        };
-        std::vector<Row> all_rows;
-        std::map<std::string, LawRate> wall_rates;
-        // unfinished tasks whose checkpoints hold some of their work (one in two campaigns once)
-        std::set<std::pair<std::string, std::int64_t>> partial;
-        for (ResultStore& store : stores) {
-            const std::vector<StoredCampaign> stored = store.campaigns();
-            for (CampaignStatus s : store.status()) {
-                std::int64_t retry = 0;
-                double largest_left = 0.0;
-                for (const StoredCampaign& c : stored)
-                    if (c.name == s.name) {
-                        const RetriableFailures again = retriable(store, c);
-                        s.remaining_cost += again.cost;
-                        retry = again.count;
-                        const OpenWork open = openWork(store, c);
-                        s.remaining_cost =
-                            std::max(0.0, s.remaining_cost - open.checkpointed_steps);
-                        largest_left = std::max(open.largest_left, again.largest);
-                        for (std::int64_t id : open.checkpointed)
-                            partial.insert({store.path().string(), id});
-                    }
-                LawRate& w = wall_rates[s.law];
-                w.cost += s.done_cost, w.seconds += s.done_wall_s, w.tasks += s.done;
-                all_rows.push_back({s, retry, largest_left});
-            }
-        }
+        const StatusRows read = statusRows(stores);
         CampaignStatus total;
         Eta total_eta{0.0, false};
         std::int64_t total_retry = 0;
-        const std::size_t rows = all_rows.size();
+        const std::size_t rows = read.rows.size();
         bool any_wall = false;
         // After the table's data is read: a task table damaged past its header fails before any
         // output (the process and error lists below are read as they are printed).
@@ -483,8 +541,8 @@ void addStatusCommand(CLI::App& app) {
                     "failed", "left (p-steps)", "ETA");
         double longest_lone = 0.0; // the longest single task left, on its own core
         double shared = 0.0;       // every campaign's work one after another on all the cores
-        for (const auto& [s, retry, largest_left] : all_rows) {
-            const Eta e = eta(s, largest_left, rates, wall_rates, cores);
+        for (const auto& [s, retry, largest_left] : read.rows) {
+            const Eta e = eta(s, largest_left, rates, read.wall_rates, cores);
             printRow(s.name, s, e, retry);
             // The total: the campaigns' work shares the cores (one process runs them together),
             // but no sooner than the longest task left alone.
@@ -502,38 +560,7 @@ void addStatusCommand(CLI::App& app) {
             total.failed += s.failed, total.remaining_cost += s.remaining_cost;
         }
         if (rows > 1) printRow("total", total, total_eta, total_retry);
-        std::string measured;
-        for (const auto& [law, r] : rates) {
-            char buf[200];
-            std::snprintf(buf, sizeof buf, "%s%s %.3g (%d task%s%s)", measured.empty() ? "" : ", ",
-                          law.c_str(), r.cost / r.seconds, r.tasks, r.tasks == 1 ? "" : "s",
-                          r.here            ? " on it"
-                          : machine.empty() ? ""
-                                            : (", on any machine: " + std::to_string(r.tasks_here) +
-                                               " ran whole on this one")
-                                                  .c_str());
-            measured += buf;
-        }
-        const std::string from_checkpoints =
-            !partial.empty() ? ", less what the checkpoints of " + std::to_string(partial.size()) +
-                                   " of them hold"
-                             : ", counted whole (none has a checkpoint)";
-        std::printf(
-            "(left: the expected particle-steps of the pending and running tasks%s%s; ETA: on %d "
-            "core%s (%s), one task a core, at the particle-steps per CPU-second of the last %d "
-            "finished tasks of each law, on %s (%s) once it has run %d whole%s%s)\n",
-            total_retry > 0 ? (" and of the " + std::to_string(total_retry) +
-                               " failed ones the next run retries (attempts below max_attempts)")
-                                  .c_str()
-                            : "",
-            from_checkpoints.c_str(), cores, cores == 1 ? "" : "s", cores_from, kRateTasks,
-            where.label, machine.empty() ? "unknown" : machine.c_str(), kRateTasksHere,
-            measured.empty() ? " (no finished task has a CPU time yet: one recorded from schema 5 "
-                               "on, and kept over a killed process from build 40c5ffa on)"
-                             : (": " + measured).c_str(),
-            any_wall ? "; * at the wall-time rate of the finished tasks of the law, too long if "
-                       "they shared their cores"
-                     : "");
+        printTableNote(total_retry, read.partial.size(), cores, cores_from, where, rates, any_wall);
         // Wall time: the union of the processes' times (one that was killed counts to its last
         // heartbeat), so campaigns that ran side by side count once.
         std::vector<ProcessEntry> all;
