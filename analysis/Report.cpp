@@ -270,6 +270,13 @@ private:
     std::filesystem::path file(const std::string& suffix) const {
         return m_dir / (m_slug + "-" + suffix);
     }
+    std::filesystem::path writeFlowCurves() const;
+    std::filesystem::path writeWindows() const;
+    std::filesystem::path writeNuC() const;
+    std::filesystem::path writeEnergyBalance() const;
+    std::filesystem::path writeInversion() const;
+    std::filesystem::path writeFrictionFits() const;
+    std::filesystem::path writeDirect() const;
     std::string flowCurveScript(bool pi) const;
     std::string energyScript() const;
     std::string frictionScript() const;
@@ -280,171 +287,187 @@ private:
     std::filesystem::path m_dir;
 };
 
-std::vector<std::filesystem::path> ModelReport::writeData() {
-    std::vector<std::filesystem::path> out;
-    {
-        CsvFile f(file("flow-curves.csv"),
-                  {"nu", "gamma", "sigma", "sigma_err", "pi", "pi_err", "temperature",
-                   "temperature_err", "coordination", "coordination_err", "dissipation",
-                   "dissipation_err", "runs", "strain", "sigma_rel_err", "pi_rel_err"});
-        for (const StatePoint& p : m_a.table.points) {
-            f.add(p.nu).add(p.gamma);
-            for (const ValueError* v :
-                 {&p.sigma, &p.pi, &p.temperature, &p.coordination, &p.dissipation})
-                f.add(v->value).add(v->error);
-            f.add(static_cast<double>(p.runs)).add(p.strain);
-            f.add(p.sigma.error / p.sigma.value).add(p.pi.error / p.pi.value);
-            f.endRow();
-        }
-        out.push_back(f.commit());
+// Every state point's means and errors (Figs 1-2's data).
+std::filesystem::path ModelReport::writeFlowCurves() const {
+    CsvFile f(file("flow-curves.csv"),
+              {"nu", "gamma", "sigma", "sigma_err", "pi", "pi_err", "temperature",
+               "temperature_err", "coordination", "coordination_err", "dissipation",
+               "dissipation_err", "runs", "strain", "sigma_rel_err", "pi_rel_err"});
+    for (const StatePoint& p : m_a.table.points) {
+        f.add(p.nu).add(p.gamma);
+        for (const ValueError* v :
+             {&p.sigma, &p.pi, &p.temperature, &p.coordination, &p.dissipation})
+            f.add(v->value).add(v->error);
+        f.add(static_cast<double>(p.runs)).add(p.strain);
+        f.add(p.sigma.error / p.sigma.value).add(p.pi.error / p.pi.value);
+        f.endRow();
     }
-    {
-        CsvFile f(file("windows.csv"),
-                  {"gamma_min", "gamma_max", "nu_c", "nu_c_err", "nu_c_sigma", "nu_c_sigma_err",
-                   "nu_c_pi", "nu_c_pi_err", "alpha", "alpha_err", "beta", "beta_err", "phi",
-                   "phi_err", "problem"});
-        for (const CriticalPoint& w : m_a.windows) {
-            f.add(w.gamma_lo).add(w.gamma_hi);
-            auto maybe = [&](bool found, double v, double e) {
-                if (found)
-                    f.add(v).add(e);
-                else
-                    f.addEmpty().addEmpty();
-            };
-            maybe(w.found, w.nu_c, w.nu_c_err);
-            maybe(w.from_sigma.found, w.from_sigma.nu, w.from_sigma.nu_err);
-            maybe(w.from_pi.found, w.from_pi.nu, w.from_pi.nu_err);
-            maybe(w.alpha.found, w.alpha.value, w.alpha.error);
-            maybe(w.beta.found, w.beta.value, w.beta.error);
-            maybe(w.found, w.phi, w.phi_err);
-            f.add(w.found ? std::string() : w.problem);
-            f.endRow();
-        }
-        out.push_back(f.commit());
-    }
-    {
-        CsvFile f(file("nu-c.csv"), {"nu", "sigma_points", "sigma_curvature", "sigma_curvature_err",
-                                     "sigma_slope", "sigma_slope_err", "pi_points", "pi_curvature",
-                                     "pi_curvature_err", "pi_slope", "pi_slope_err"});
-        for (double nu : m_a.table.nus()) {
-            f.add(nu);
-            for (const auto* shapes : {&m_a.critical.sigma_shapes, &m_a.critical.pi_shapes}) {
-                const auto it = std::find_if(shapes->begin(), shapes->end(), [&](const auto& s) {
-                    return sameGridValue(s.nu, nu);
-                });
-                if (it == shapes->end()) {
-                    for (int k = 0; k < 5; ++k)
-                        f.addEmpty();
-                    continue;
-                }
-                f.add(static_cast<double>(it->points)).add(it->curvature).add(it->curvature_err);
-                f.add(it->slope).add(it->slope_err);
-            }
-            f.endRow();
-        }
-        out.push_back(f.commit());
-    }
-    {
-        CsvFile f(file("energy-balance.csv"),
-                  {"nu", "gamma", "sigma_gamma", "sigma_gamma_err", "nu_t32", "nu_t32_err",
-                   "dissipation", "dissipation_err", "in_fit"});
-        for (const EnergyBalancePoint& e : m_a.energy.points) {
-            const bool in_fit = std::any_of(m_a.energy.fit_nus.begin(), m_a.energy.fit_nus.end(),
-                                            [&](double v) { return sameGridValue(v, e.nu); });
-            f.add(e.nu).add(e.gamma).add(e.work).add(e.work_err).add(e.haff).add(e.haff_err);
-            f.add(e.dissipation).add(e.dissipation_err).add(in_fit ? 1.0 : 0.0);
-            f.endRow();
-        }
-        out.push_back(f.commit());
-    }
-    {
-        CsvFile f(file("inversion.csv"),
-                  {"pi_target", "gamma", "status", "nu", "nu_err", "inertial_number",
-                   "inertial_number_err", "friction", "friction_err", "sigma", "sigma_err", "note",
-                   "sigma_pi_corr"});
-        for (const InversionPoint& p : m_a.inversion) {
-            f.add(p.pi_target).add(p.gamma).add(std::string(statusName(p.status)));
-            if (p.status == InversionStatus::Ok) {
-                f.add(p.nu).add(p.nu_err).add(p.inertial).add(p.inertial_err);
-                f.add(p.friction).add(p.friction_err).add(p.sigma).add(p.sigma_err);
-            } else {
-                f.addEmpty().addEmpty().add(p.inertial).add(p.inertial_err);
-                for (int k = 0; k < 4; ++k)
-                    f.addEmpty();
-            }
-            f.add(p.note);
-            f.add(p.status == InversionStatus::Ok ? p.sigma_pi_corr : std::nan(""));
-            f.endRow();
-        }
-        out.push_back(f.commit());
-    }
-    {
-        CsvFile f(file("friction-fits.csv"), {"pi_target", "i_min", "i_max", "points", "phi",
-                                              "phi_err", "prefactor", "chi2", "dof", "problem"});
-        for (const FrictionFit& ff : m_a.friction_fits) {
-            f.add(ff.pi_target).add(ff.i_min).add(ff.i_max).add(static_cast<double>(ff.points));
-            if (ff.found)
-                f.add(ff.phi)
-                    .add(ff.phi_err)
-                    .add(ff.prefactor)
-                    .add(ff.chi2)
-                    .add(static_cast<double>(ff.dof));
+    return f.commit();
+}
+
+// nu_c and the exponents in each Gamma window.
+std::filesystem::path ModelReport::writeWindows() const {
+    CsvFile f(file("windows.csv"), {"gamma_min", "gamma_max", "nu_c", "nu_c_err", "nu_c_sigma",
+                                    "nu_c_sigma_err", "nu_c_pi", "nu_c_pi_err", "alpha",
+                                    "alpha_err", "beta", "beta_err", "phi", "phi_err", "problem"});
+    for (const CriticalPoint& w : m_a.windows) {
+        f.add(w.gamma_lo).add(w.gamma_hi);
+        auto maybe = [&](bool found, double v, double e) {
+            if (found)
+                f.add(v).add(e);
             else
+                f.addEmpty().addEmpty();
+        };
+        maybe(w.found, w.nu_c, w.nu_c_err);
+        maybe(w.from_sigma.found, w.from_sigma.nu, w.from_sigma.nu_err);
+        maybe(w.from_pi.found, w.from_pi.nu, w.from_pi.nu_err);
+        maybe(w.alpha.found, w.alpha.value, w.alpha.error);
+        maybe(w.beta.found, w.beta.value, w.beta.error);
+        maybe(w.found, w.phi, w.phi_err);
+        f.add(w.found ? std::string() : w.problem);
+        f.endRow();
+    }
+    return f.commit();
+}
+
+// Each nu's curvature and slope of ln Sigma and ln Pi against ln Gamma in the window (how nu_c is
+// found).
+std::filesystem::path ModelReport::writeNuC() const {
+    CsvFile f(file("nu-c.csv"), {"nu", "sigma_points", "sigma_curvature", "sigma_curvature_err",
+                                 "sigma_slope", "sigma_slope_err", "pi_points", "pi_curvature",
+                                 "pi_curvature_err", "pi_slope", "pi_slope_err"});
+    for (double nu : m_a.table.nus()) {
+        f.add(nu);
+        for (const auto* shapes : {&m_a.critical.sigma_shapes, &m_a.critical.pi_shapes}) {
+            const auto it = std::find_if(shapes->begin(), shapes->end(),
+                                         [&](const auto& s) { return sameGridValue(s.nu, nu); });
+            if (it == shapes->end()) {
                 for (int k = 0; k < 5; ++k)
                     f.addEmpty();
-            f.add(ff.problem);
-            f.endRow();
+                continue;
+            }
+            f.add(static_cast<double>(it->points)).add(it->curvature).add(it->curvature_err);
+            f.add(it->slope).add(it->slope_err);
         }
-        out.push_back(f.commit());
+        f.endRow();
     }
-    if (!m_a.direct.empty()) {
-        CsvFile f(file("direct.csv"), {"pi_target",
-                                       "gamma",
-                                       "nu",
-                                       "nu_err",
-                                       "sigma",
-                                       "sigma_err",
-                                       "pi",
-                                       "pi_err",
-                                       "inertial_number",
-                                       "inertial_number_err",
-                                       "friction",
-                                       "friction_err",
-                                       "runs",
-                                       "strain",
-                                       "compared",
-                                       "inverted_nu",
-                                       "inverted_nu_err",
-                                       "inverted_friction",
-                                       "inverted_friction_err",
-                                       "nu_deviation",
-                                       "friction_deviation",
-                                       "note",
-                                       "sigma_pi_corr",
-                                       "inverted_sigma_pi_corr"});
-        for (const DirectComparison& d : m_a.direct) {
-            f.add(d.direct.pi_target).add(d.direct.gamma);
-            for (const ValueError* v :
-                 {&d.direct.nu, &d.direct.sigma, &d.direct.pi, &d.inertial, &d.friction})
-                f.add(v->value).add(v->error);
-            f.add(static_cast<double>(d.direct.runs)).add(d.direct.strain);
-            f.add(d.compared ? 1.0 : 0.0);
-            if (d.compared)
-                f.add(d.inverted.nu)
-                    .add(d.inverted.nu_err)
-                    .add(d.inverted.friction)
-                    .add(d.inverted.friction_err)
-                    .add(d.nu_deviation)
-                    .add(d.friction_deviation);
-            else
-                for (int k = 0; k < 6; ++k)
-                    f.addEmpty();
-            f.add(d.note);
-            f.add(d.direct.sigma_pi_corr).add(d.compared ? d.inverted.sigma_pi_corr : std::nan(""));
-            f.endRow();
+    return f.commit();
+}
+
+// The energy balance's points (Eq. 7).
+std::filesystem::path ModelReport::writeEnergyBalance() const {
+    CsvFile f(file("energy-balance.csv"),
+              {"nu", "gamma", "sigma_gamma", "sigma_gamma_err", "nu_t32", "nu_t32_err",
+               "dissipation", "dissipation_err", "in_fit"});
+    for (const EnergyBalancePoint& e : m_a.energy.points) {
+        const bool in_fit = std::any_of(m_a.energy.fit_nus.begin(), m_a.energy.fit_nus.end(),
+                                        [&](double v) { return sameGridValue(v, e.nu); });
+        f.add(e.nu).add(e.gamma).add(e.work).add(e.work_err).add(e.haff).add(e.haff_err);
+        f.add(e.dissipation).add(e.dissipation_err).add(in_fit ? 1.0 : 0.0);
+        f.endRow();
+    }
+    return f.commit();
+}
+
+// The inversion at each target pressure and Gamma.
+std::filesystem::path ModelReport::writeInversion() const {
+    CsvFile f(file("inversion.csv"),
+              {"pi_target", "gamma", "status", "nu", "nu_err", "inertial_number",
+               "inertial_number_err", "friction", "friction_err", "sigma", "sigma_err", "note",
+               "sigma_pi_corr"});
+    for (const InversionPoint& p : m_a.inversion) {
+        f.add(p.pi_target).add(p.gamma).add(std::string(statusName(p.status)));
+        if (p.status == InversionStatus::Ok) {
+            f.add(p.nu).add(p.nu_err).add(p.inertial).add(p.inertial_err);
+            f.add(p.friction).add(p.friction_err).add(p.sigma).add(p.sigma_err);
+        } else {
+            f.addEmpty().addEmpty().add(p.inertial).add(p.inertial_err);
+            for (int k = 0; k < 4; ++k)
+                f.addEmpty();
         }
-        out.push_back(f.commit());
+        f.add(p.note);
+        f.add(p.status == InversionStatus::Ok ? p.sigma_pi_corr : std::nan(""));
+        f.endRow();
     }
+    return f.commit();
+}
+
+// The phi fits on the inverted sigma/p(I).
+std::filesystem::path ModelReport::writeFrictionFits() const {
+    CsvFile f(file("friction-fits.csv"), {"pi_target", "i_min", "i_max", "points", "phi", "phi_err",
+                                          "prefactor", "chi2", "dof", "problem"});
+    for (const FrictionFit& ff : m_a.friction_fits) {
+        f.add(ff.pi_target).add(ff.i_min).add(ff.i_max).add(static_cast<double>(ff.points));
+        if (ff.found)
+            f.add(ff.phi)
+                .add(ff.phi_err)
+                .add(ff.prefactor)
+                .add(ff.chi2)
+                .add(static_cast<double>(ff.dof));
+        else
+            for (int k = 0; k < 5; ++k)
+                f.addEmpty();
+        f.add(ff.problem);
+        f.endRow();
+    }
+    return f.commit();
+}
+
+// The direct constant-pressure runs against the inversion.
+std::filesystem::path ModelReport::writeDirect() const {
+    CsvFile f(file("direct.csv"), {"pi_target",
+                                   "gamma",
+                                   "nu",
+                                   "nu_err",
+                                   "sigma",
+                                   "sigma_err",
+                                   "pi",
+                                   "pi_err",
+                                   "inertial_number",
+                                   "inertial_number_err",
+                                   "friction",
+                                   "friction_err",
+                                   "runs",
+                                   "strain",
+                                   "compared",
+                                   "inverted_nu",
+                                   "inverted_nu_err",
+                                   "inverted_friction",
+                                   "inverted_friction_err",
+                                   "nu_deviation",
+                                   "friction_deviation",
+                                   "note",
+                                   "sigma_pi_corr",
+                                   "inverted_sigma_pi_corr"});
+    for (const DirectComparison& d : m_a.direct) {
+        f.add(d.direct.pi_target).add(d.direct.gamma);
+        for (const ValueError* v :
+             {&d.direct.nu, &d.direct.sigma, &d.direct.pi, &d.inertial, &d.friction})
+            f.add(v->value).add(v->error);
+        f.add(static_cast<double>(d.direct.runs)).add(d.direct.strain);
+        f.add(d.compared ? 1.0 : 0.0);
+        if (d.compared)
+            f.add(d.inverted.nu)
+                .add(d.inverted.nu_err)
+                .add(d.inverted.friction)
+                .add(d.inverted.friction_err)
+                .add(d.nu_deviation)
+                .add(d.friction_deviation);
+        else
+            for (int k = 0; k < 6; ++k)
+                f.addEmpty();
+        f.add(d.note);
+        f.add(d.direct.sigma_pi_corr).add(d.compared ? d.inverted.sigma_pi_corr : std::nan(""));
+        f.endRow();
+    }
+    return f.commit();
+}
+
+std::vector<std::filesystem::path> ModelReport::writeData() {
+    std::vector<std::filesystem::path> out = {writeFlowCurves(), writeWindows(),
+                                              writeNuC(),        writeEnergyBalance(),
+                                              writeInversion(),  writeFrictionFits()};
+    if (!m_a.direct.empty()) out.push_back(writeDirect());
     return out;
 }
 
