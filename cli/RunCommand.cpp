@@ -159,11 +159,9 @@ std::string resumeHint(const RunOptions& opt) {
     return hint;
 }
 
-// Runs the targets' campaigns, all databases' open tasks in one sweep; returns the exit code.
-int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
-    std::vector<std::unique_ptr<DatabaseRun>> dbs = collectDatabases(opt, resume);
-    // Every lock first: a database another process is running refuses the whole run before any
-    // of the others is created, migrated or written.
+// Every database locked, then opened for writing. Every lock first: a database another process is
+// running refuses the whole run before any of the others is created, migrated or written.
+void lockAndOpen(std::vector<std::unique_ptr<DatabaseRun>>& dbs) {
     // Each database's run files' directory must be its own (not another database's of the same
     // stem): checked before any lock file is made, and claimed under the locks.
     std::vector<std::filesystem::path> paths;
@@ -178,9 +176,21 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     for (std::size_t k = 0; k < dbs.size(); ++k)
         dbs[k]->store = std::make_unique<ResultStore>(
             ResultStore::openForWriting(dbs[k]->path, std::move(locks[k])));
+}
+
+// What the campaigns of the databases leave to run (each database's open tasks, each task once),
+// as their summary lines say.
+struct PreparedRun {
+    int exit_code = 0;         // 3 when a campaign has tasks failed for good
+    std::size_t open_dbs = 0;  // databases with tasks to run
+    double checkpoint_s = 0.0; // the most demanding interval of the campaigns with work
+};
+
+PreparedRun prepareRun(std::vector<std::unique_ptr<DatabaseRun>>& dbs, const RunOptions& opt) {
+    // --checkpoint-interval is already in each campaign's value.
     int exit_code = 0;
     std::size_t open_dbs = 0;
-    double checkpoint_s = 0.0; // --checkpoint-interval is already in each campaign's value
+    double checkpoint_s = 0.0;
     for (auto& d : dbs) {
         // Every campaign of the database is prepared before any is reported: a later one with a
         // larger max_attempts may retry a task an earlier one counts as failed for good.
@@ -235,6 +245,14 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
         }
         open_dbs += d->open.empty() ? 0 : 1;
     }
+    return {exit_code, open_dbs, checkpoint_s};
+}
+
+// Runs the targets' campaigns, all databases' open tasks in one sweep; returns the exit code.
+int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
+    std::vector<std::unique_ptr<DatabaseRun>> dbs = collectDatabases(opt, resume);
+    lockAndOpen(dbs);
+    auto [exit_code, open_dbs, checkpoint_s] = prepareRun(dbs, opt);
     if (open_dbs == 0) {
         // Nothing to run, and exit 3: say why, so the code is not a puzzle.
         if (exit_code == 3)
