@@ -1,5 +1,6 @@
 #include "analysis/ModelAnalysis.hpp"
 #include "analysis/NumberText.hpp"
+#include "engine/ContactLaw.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +30,7 @@ std::vector<const StatePoint*> ModelAnalysis::imprecise(double limit) const {
 }
 
 void validate(const AnalysisOptions& o) {
+    if (!o.law.empty()) parseLaw(o.law); // names the laws there are
     for (double p : o.pressures)
         if (!(std::isfinite(p) && p > 0.0))
             invalid("pi: a target pressure must be > 0, got " + fmt(p));
@@ -48,12 +50,25 @@ void validate(const AnalysisOptions& o) {
                 fmt(*o.critical.gamma_max));
 }
 
-std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& records,
+std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& all_records,
                                    const AnalysisOptions& options, const std::string& source) {
     validate(options);
-    if (records.empty())
+    if (all_records.empty())
         invalid("db: " + source + " holds no finished results" +
                 (options.campaign.empty() ? std::string() : " for campaign " + options.campaign));
+    std::vector<ResultRecord> records;
+    std::vector<std::string> laws; // the laws there are, for the message
+    for (const ResultRecord& r : all_records) {
+        if (std::find(laws.begin(), laws.end(), r.law) == laws.end()) laws.push_back(r.law);
+        if (options.law.empty() || r.law == options.law) records.push_back(r);
+    }
+    if (records.empty()) {
+        std::string held;
+        for (const std::string& l : laws)
+            held += (held.empty() ? "" : ", ") + l;
+        invalid("law: " + source + " holds no finished results of the " + options.law +
+                " law (it holds " + held + ")");
+    }
     std::vector<ModelAnalysis> out;
     for (ModelTable& t : buildModelTables(records)) {
         ModelAnalysis a;

@@ -16,6 +16,7 @@ namespace jamsweep::analysis {
 
 struct AnalysisOptions {
     std::string campaign;              // empty: every campaign in the database
+    std::string law;                   // empty: every contact law the results hold
     std::vector<double> pressures;     // Pi* for the inversion; empty: the paper's for the law
     double i_min = 1e-3, i_max = 1e-1; // the window of the direct phi fit (the paper's Fig. 1)
     CriticalPointOptions critical;

@@ -88,6 +88,9 @@ inline void addAnalysisArguments(CLI::App* cmd, AnalysisArguments& a, AnalysisFl
                     "Results database (repeatable); with a campaign file, that file's database "
                     "(one), of which its campaign's results are read");
     cmd->add_option("--campaign", a.options.campaign, "Only this campaign's results");
+    // topup has a --law of its own (the law to top up).
+    if (flags != AnalysisFlags::SourcesOnly)
+        cmd->add_option("--law", a.options.law, "Only this contact law's results");
     if (flags == AnalysisFlags::Window || flags == AnalysisFlags::WindowAndPressures) {
         cmd->add_option("--gamma-min", a.gamma_min,
                         "Lower end of the low-Gamma window for nu_c and the exponents (default: "

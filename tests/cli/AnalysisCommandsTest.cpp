@@ -83,40 +83,47 @@ const fs::path& mixedDatabase() {
     return db;
 }
 
-// The synthetic model of tests/analysis/SyntheticTable.hpp, noise-free, stored as a campaign.
+// The synthetic model of tests/analysis/SyntheticTable.hpp, noise-free, stored as campaign
+// `name` of `law` (its task keys and hashes prefixed with the name).
+void addSyntheticCampaign(jamsweep::ResultStore& store, const std::string& name,
+                          jamsweep::ContactLawKind law) {
+    using namespace jamsweep;
+    const std::int64_t c = store.upsertCampaign(name, name + ".toml", "", "0");
+    const analysis::ModelTable t = test::syntheticTable(test::SyntheticModel{}, nullptr);
+    int k = 0;
+    for (const analysis::StatePoint& p : t.points) {
+        TaskSpec s;
+        s.key = name + "-" + std::to_string(k);
+        s.hash = "h" + name + std::to_string(k++);
+        s.config.law = law;
+        s.config.nu = p.nu;
+        s.config.shear_rate = p.gamma;
+        s.config.dt = 0.05;
+        s.cost = 1.0;
+        s.run_file = s.hash + ".h5";
+        const std::int64_t id = store.addTask(c, s);
+        SimulationResult r;
+        for (auto& e : r.estimates)
+            e.mean = 1.0, e.error = 0.01, e.effective_samples = 50, e.converged = true;
+        r.estimates[kSigma].mean = p.sigma.value;
+        r.estimates[kSigma].error = p.sigma.error;
+        r.estimates[kPi].mean = p.pi.value;
+        r.estimates[kPi].error = p.pi.error;
+        r.estimates[kTemperature].mean = p.temperature.value;
+        r.estimates[kTemperature].error = p.temperature.error;
+        r.estimates[kDissipation].mean = p.dissipation.value;
+        r.estimates[kDissipation].error = p.dissipation.error;
+        r.strain = 10;
+        store.markRunning(id, "test", "test");
+        store.markDone(id, r, 1.0);
+    }
+}
+
 const fs::path& syntheticDatabase() {
     static const fs::path db = [] {
         const fs::path path = freshDir("synthetic") / "synthetic.sqlite";
-        using namespace jamsweep;
-        ResultStore store = ResultStore::openForWriting(path);
-        const std::int64_t c = store.upsertCampaign("synthetic", "synthetic.toml", "", "0");
-        const analysis::ModelTable t = test::syntheticTable(test::SyntheticModel{}, nullptr);
-        int k = 0;
-        for (const analysis::StatePoint& p : t.points) {
-            TaskSpec s;
-            s.key = "synthetic-" + std::to_string(k);
-            s.hash = "h" + std::to_string(k++);
-            s.config.nu = p.nu;
-            s.config.shear_rate = p.gamma;
-            s.config.dt = 0.05;
-            s.cost = 1.0;
-            s.run_file = s.hash + ".h5";
-            const std::int64_t id = store.addTask(c, s);
-            SimulationResult r;
-            for (auto& e : r.estimates)
-                e.mean = 1.0, e.error = 0.01, e.effective_samples = 50, e.converged = true;
-            r.estimates[kSigma].mean = p.sigma.value;
-            r.estimates[kSigma].error = p.sigma.error;
-            r.estimates[kPi].mean = p.pi.value;
-            r.estimates[kPi].error = p.pi.error;
-            r.estimates[kTemperature].mean = p.temperature.value;
-            r.estimates[kTemperature].error = p.temperature.error;
-            r.estimates[kDissipation].mean = p.dissipation.value;
-            r.estimates[kDissipation].error = p.dissipation.error;
-            r.strain = 10;
-            store.markRunning(id, "test", "test");
-            store.markDone(id, r, 1.0);
-        }
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(path);
+        addSyntheticCampaign(store, "synthetic", jamsweep::ContactLawKind::Linear);
         return path;
     }();
     return db;
@@ -609,6 +616,49 @@ TEST(AnalysisCommands, ACampaignFileWithDbReadsItsCampaignInThatDatabase) {
         const Outcome o = runJamsweep(args);
         EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
         EXPECT_NE(o.out.find(message), std::string::npos) << args << ": " << o.out;
+    }
+}
+
+// --law keeps one contact law's results: fit, invert and report analyse each law the databases
+// hold unless told; a law they do not hold, or no law at all, is refused in one line.
+TEST(AnalysisCommands, LawSelectsOneContactLawsResults) {
+    const fs::path path = freshDir("two-laws") / "two.sqlite";
+    {
+        jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(path);
+        addSyntheticCampaign(store, "springs", jamsweep::ContactLawKind::Linear);
+        addSyntheticCampaign(store, "hertzian", jamsweep::ContactLawKind::Hertz);
+    }
+    const std::string db = path.string();
+    const Outcome both = runJamsweep("fit " + db);
+    ASSERT_EQ(both.exit_code, 0) << both.out;
+    EXPECT_EQ(both.out.rfind("hertz, N = 1728", 0), 0u) << both.out;
+    EXPECT_NE(both.out.find("\nlinear, N = 1728"), std::string::npos) << both.out;
+    const Outcome linear = runJamsweep("fit " + db + " --law linear");
+    ASSERT_EQ(linear.exit_code, 0) << linear.out;
+    EXPECT_EQ(linear.out.find("hertz"), std::string::npos) << linear.out;
+    // The same linear model as without --law: its block of the two-law output, word for word.
+    EXPECT_NE(both.out.find(linear.out), std::string::npos) << linear.out;
+    const Outcome hertz = runJamsweep("invert " + db + " --law hertz --format json");
+    ASSERT_EQ(hertz.exit_code, 0) << hertz.out;
+    EXPECT_EQ(hertz.out.find("\"linear\""), std::string::npos) << hertz.out;
+    EXPECT_NE(hertz.out.find("\"hertz\""), std::string::npos) << hertz.out;
+    const fs::path out = freshDir("two-laws-report");
+    const Outcome report = runJamsweep("report " + db + " --law hertz --out " + out.string() +
+                                       " --gnuplot /bin/false");
+    EXPECT_TRUE(fs::exists(out / "hertz-flow-curves.csv")) << report.out;
+    EXPECT_FALSE(fs::exists(out / "linear-flow-curves.csv")) << report.out;
+    const std::pair<std::string, std::string> refused[] = {
+        {"fit " + syntheticDatabase().string() + " --law hertz",
+         "law: " + syntheticDatabase().string() +
+             " holds no finished results of the hertz law (it holds linear)"},
+        {"invert " + db + " --law hooke", "unknown contact law 'hooke'"},
+        {"report " + db + " --law hooke --out " + out.string(), "unknown contact law 'hooke'"},
+    };
+    for (const auto& [args, word] : refused) {
+        const Outcome o = runJamsweep(args);
+        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
+        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
+        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
     }
 }
 
