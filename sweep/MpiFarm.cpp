@@ -174,178 +174,222 @@ SweepReport FarmCoordinator::run(ResultStore& store, std::vector<TaskRow> tasks,
     return run(std::move(sources), opt);
 }
 
-SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOptions& opt) {
-    State& s = *m_state;
-    SweepReport report;
-    // All sources' tasks in one list, but those given up; source[i] says whose task i is.
-    std::vector<std::filesystem::path> runs;
-    for (SweepSource& k : sources) {
-        runs.push_back(std::filesystem::absolute(k.store->runsDirectory()));
+// One run of the coordinator over its sources' tasks: the tasks in start order, who holds which,
+// and what has been recorded. The coordinator's State outlives it (workers, lost ranks, wire ids).
+class FarmCoordinator::Run {
+public:
+    Run(FarmCoordinator::State& s, std::vector<SweepSource> sources, const SweepOptions& opt);
+    SweepReport run();
+
+private:
+    using Worker = FarmCoordinator::State::Worker;
+    ResultStore& storeOf(std::size_t i) { return *m_sources[m_source[i]].store; }
+    int slots() const;
+    std::optional<std::size_t> release(Worker& w, std::int64_t wire_id);
+    void handle(Received& m);
+    void loseWorker(std::size_t rank);
+    bool waitingForHellos() const;
+    bool assignOne(); // false when no task or no free slot is left
+    bool stopAsked() const { return m_opt.stop && m_opt.stop->load(); }
+
+    FarmCoordinator::State& m_s;
+    const SweepOptions& m_opt;
+    std::vector<SweepSource> m_sources;
+    std::vector<std::filesystem::path> m_runs; // each source's runs directory, absolute
+    std::vector<TaskRow> m_tasks;
+    std::vector<std::size_t> m_source; // whose task i is
+    std::vector<std::string> m_labels;
+    std::int64_t m_first_wire = 0; // task i travels as wire id m_first_wire + i
+    std::map<std::int64_t, std::size_t> m_index_of;
+    std::vector<std::atomic<double>> m_strain_done;
+    SweepReport m_report;
+    std::size_t m_next = 0;
+    bool m_stopping = false;
+};
+
+FarmCoordinator::Run::Run(FarmCoordinator::State& s, std::vector<SweepSource> sources,
+                          const SweepOptions& opt)
+    : m_s(s), m_opt(opt), m_sources(std::move(sources)) {
+    // All sources' tasks in one list, but those given up.
+    for (SweepSource& k : m_sources) {
+        m_runs.push_back(std::filesystem::absolute(k.store->runsDirectory()));
         const std::string db = databaseKey(*k.store);
-        std::erase_if(k.tasks, [&](const TaskRow& t) { return s.given_up.count({db, t.id}) > 0; });
+        std::erase_if(k.tasks, [&](const TaskRow& t) {
+            return m_s.given_up.count({db, t.id}) > 0;
+        });
     }
-    MergedTasks merged = mergeSources(sources, opt.order, runs);
-    std::vector<TaskRow>& tasks = merged.tasks;
-    const std::vector<std::size_t>& source = merged.source;
-    const std::vector<std::string>& labels = merged.labels;
-    auto storeOf = [&](std::size_t i) -> ResultStore& { return *sources[source[i]].store; };
-    // Task i travels as wire id first_wire + i.
-    const std::int64_t first_wire = s.next_wire_id;
-    s.next_wire_id += static_cast<std::int64_t>(tasks.size());
-    std::map<std::int64_t, std::size_t> index_of;
-    for (std::size_t i = 0; i < tasks.size(); ++i)
-        index_of[first_wire + static_cast<std::int64_t>(i)] = i;
-    std::vector<std::atomic<double>> strain_done(tasks.size());
-    for (auto& v : strain_done)
+    MergedTasks merged = mergeSources(m_sources, opt.order, m_runs);
+    m_tasks = std::move(merged.tasks);
+    m_source = std::move(merged.source);
+    m_labels = std::move(merged.labels);
+    m_first_wire = m_s.next_wire_id;
+    m_s.next_wire_id += static_cast<std::int64_t>(m_tasks.size());
+    for (std::size_t i = 0; i < m_tasks.size(); ++i)
+        m_index_of[m_first_wire + static_cast<std::int64_t>(i)] = i;
+    m_strain_done = std::vector<std::atomic<double>>(m_tasks.size());
+    for (auto& v : m_strain_done)
         v.store(0.0);
+}
+
+int FarmCoordinator::Run::slots() const {
+    int n = 0;
+    for (const auto& w : m_s.workers)
+        n += w.hello ? w.slots : 0;
+    return std::max(n, 1);
+}
+
+std::optional<std::size_t> FarmCoordinator::Run::release(Worker& w, std::int64_t wire_id) {
+    const auto it = m_index_of.find(wire_id);
+    if (it == m_index_of.end()) return std::nullopt;
+    const auto held = std::find(w.held.begin(), w.held.end(), it->second);
+    if (held != w.held.end()) w.held.erase(held);
+    return it->second;
+}
+
+void FarmCoordinator::Run::handle(Received& m) {
+    Worker& w = m_s.workers.at(static_cast<std::size_t>(m.source));
+    w.last_heard = Clock::now();
+    switch (m.tag) {
+    case FarmTag::Hello:
+        w.info = decodeHello(m.bytes);
+        w.slots = std::max(1, w.info.slots);
+        w.hello = !w.lost;
+        break;
+    case FarmTag::Heartbeat: {
+        const HeartbeatMessage h = decodeHeartbeat(m.bytes);
+        w.stopping = w.stopping || h.stopping;
+        for (const auto& [task, strain] : h.strain_done)
+            if (const auto it = m_index_of.find(task); it != m_index_of.end())
+                m_strain_done[it->second].store(strain);
+        break;
+    }
+    case FarmTag::Outcome: {
+        const OutcomeMessage o = decodeOutcome(m.bytes);
+        const std::optional<std::size_t> i = release(w, o.task_id);
+        // Not in this run: a lost worker's late outcome for an earlier campaign; the task stays
+        // pending for a later run.
+        if (!i) break;
+        // A late outcome of a lost worker is still the task's true outcome: its run file is
+        // complete, and nobody else ran the task in this run.
+        recordOutcome(storeOf(*i), m_tasks[*i].id, o.outcome, m_report);
+        if (o.outcome.kind == TaskOutcome::Kind::Interrupted) w.stopping = true;
+        if (m_opt.progress) m_opt.progress->finished(*i, o.outcome);
+        break;
+    }
+    default:
+        throw Error(ErrorCode::Internal,
+                    "farm: unexpected message from rank " + std::to_string(m.source));
+    }
+}
+
+void FarmCoordinator::Run::loseWorker(std::size_t rank) {
+    Worker& w = m_s.workers[rank];
+    w.lost = true;
+    m_s.lost.push_back({static_cast<int>(rank), w.info.host, static_cast<int>(w.held.size())});
+    if (m_s.options.on_lost) m_s.options.on_lost(m_s.lost.back(), secondsSince(w.last_heard));
+    for (std::size_t i : w.held) {
+        TaskOutcome o;
+        o.kind = TaskOutcome::Kind::Interrupted;
+        // Not known to be checkpointed: it resumes from its last periodic checkpoint.
+        o.error = "its worker stopped answering; pending again, from its last checkpoint";
+        // Its time on the task is lost with it: the task's CPU time becomes unknown, until a later
+        // segment resumes from a checkpoint that carries the run's CPU time.
+        storeOf(i).markInterrupted(m_tasks[i].id, 0.0, std::nullopt);
+        m_s.given_up.insert({databaseKey(storeOf(i)), m_tasks[i].id});
+        ++m_report.interrupted;
+        if (m_opt.progress) m_opt.progress->finished(i, o);
+    }
+    w.held.clear();
+}
+
+// Every worker says hello once; the run waits for them (or their timeout) so the first tasks
+// spread over all of them and the progress line knows the slots.
+bool FarmCoordinator::Run::waitingForHellos() const {
+    for (std::size_t r = 1; r < m_s.workers.size(); ++r) {
+        const Worker& w = m_s.workers[r];
+        if (!w.hello && !w.lost && secondsSince(w.last_heard) <= m_s.options.heartbeat_timeout_s)
+            return true;
+    }
+    return false;
+}
+
+// The next task (longest first, or as ordered) to the worker with the most free slots.
+bool FarmCoordinator::Run::assignOne() {
+    if (m_next >= m_tasks.size()) return false;
+    Worker* best = nullptr;
+    std::size_t best_rank = 0;
+    for (std::size_t r = 1; r < m_s.workers.size(); ++r) {
+        Worker& w = m_s.workers[r];
+        if (w.usable() && w.freeSlots() > 0 && (!best || w.freeSlots() > best->freeSlots()))
+            best = &w, best_rank = r;
+    }
+    if (!best) return false;
+    const std::size_t i = m_next++;
+    storeOf(i).markRunning(m_tasks[i].id, best->info.host, best->info.code_version);
+    AssignMessage a;
+    a.task_id = m_first_wire + static_cast<std::int64_t>(i);
+    a.spec = m_tasks[i].spec;
+    a.run_file = (m_runs[m_source[i]] / m_tasks[i].spec.run_file).string();
+    a.checkpoint_interval_s = m_opt.checkpoint_interval_s;
+    m_s.outbox.post(static_cast<int>(best_rank), FarmTag::Assign, encode(a));
+    best->held.push_back(i);
+    if (m_opt.progress) m_opt.progress->started(i);
+    return true;
+}
+
+SweepReport FarmCoordinator::Run::run() {
     const auto t0 = Clock::now();
-    std::size_t next = 0;
-    bool stopping = false;
-    auto slots = [&] {
-        int n = 0;
-        for (const auto& w : s.workers)
-            n += w.hello ? w.slots : 0;
-        return std::max(n, 1);
-    };
-
-    auto release = [&](State::Worker& w, std::int64_t task_id) -> std::optional<std::size_t> {
-        const auto it = index_of.find(task_id);
-        if (it == index_of.end()) return std::nullopt;
-        const auto held = std::find(w.held.begin(), w.held.end(), it->second);
-        if (held != w.held.end()) w.held.erase(held);
-        return it->second;
-    };
-    auto handle = [&](Received& m) {
-        State::Worker& w = s.workers.at(static_cast<std::size_t>(m.source));
-        w.last_heard = Clock::now();
-        switch (m.tag) {
-        case FarmTag::Hello:
-            w.info = decodeHello(m.bytes);
-            w.slots = std::max(1, w.info.slots);
-            w.hello = !w.lost;
-            break;
-        case FarmTag::Heartbeat: {
-            const HeartbeatMessage h = decodeHeartbeat(m.bytes);
-            w.stopping = w.stopping || h.stopping;
-            for (const auto& [task, strain] : h.strain_done)
-                if (const auto it = index_of.find(task); it != index_of.end())
-                    strain_done[it->second].store(strain);
-            break;
-        }
-        case FarmTag::Outcome: {
-            const OutcomeMessage o = decodeOutcome(m.bytes);
-            const std::optional<std::size_t> i = release(w, o.task_id);
-            // Not in this run: a lost worker's late outcome for an earlier campaign; the task
-            // stays pending for a later run.
-            if (!i) break;
-            // A late outcome of a lost worker is still the task's true outcome: its run file is
-            // complete, and nobody else ran the task in this run.
-            recordOutcome(storeOf(*i), tasks[*i].id, o.outcome, report);
-            if (o.outcome.kind == TaskOutcome::Kind::Interrupted) w.stopping = true;
-            if (opt.progress) opt.progress->finished(*i, o.outcome);
-            break;
-        }
-        default:
-            throw Error(ErrorCode::Internal,
-                        "farm: unexpected message from rank " + std::to_string(m.source));
-        }
-    };
-    auto loseWorker = [&](std::size_t rank) {
-        State::Worker& w = s.workers[rank];
-        w.lost = true;
-        s.lost.push_back({static_cast<int>(rank), w.info.host, static_cast<int>(w.held.size())});
-        if (s.options.on_lost) s.options.on_lost(s.lost.back(), secondsSince(w.last_heard));
-        for (std::size_t i : w.held) {
-            TaskOutcome o;
-            o.kind = TaskOutcome::Kind::Interrupted;
-            // Not known to be checkpointed: it resumes from its last periodic checkpoint.
-            o.error = "its worker stopped answering; pending again, from its last checkpoint";
-            // Its time on the task is lost with it: the task's CPU time becomes unknown, until a
-            // later segment resumes from a checkpoint that carries the run's CPU time.
-            storeOf(i).markInterrupted(tasks[i].id, 0.0, std::nullopt);
-            s.given_up.insert({databaseKey(storeOf(i)), tasks[i].id});
-            ++report.interrupted;
-            if (opt.progress) opt.progress->finished(i, o);
-        }
-        w.held.clear();
-    };
-
-    // Every worker says hello once; wait for them (or their timeout) so the first tasks spread
-    // over all of them and the progress line knows the slots.
-    auto waiting = [&] {
-        for (std::size_t r = 1; r < s.workers.size(); ++r) {
-            const State::Worker& w = s.workers[r];
-            if (!w.hello && !w.lost && secondsSince(w.last_heard) <= s.options.heartbeat_timeout_s)
-                return true;
-        }
-        return false;
-    };
-    while (waiting() && !(opt.stop && opt.stop->load())) {
+    while (waitingForHellos() && !stopAsked()) {
         if (auto m = tryReceive(MPI_ANY_SOURCE))
             handle(*m);
         else
             pause();
     }
-    if (opt.progress) opt.progress->begin(tasks, slots(), labels);
-    if (opt.slots_known) opt.slots_known(slots());
+    if (m_opt.progress) m_opt.progress->begin(m_tasks, slots(), m_labels);
+    if (m_opt.slots_known) m_opt.slots_known(slots());
 
     for (;;) {
         bool busy = false;
-        if (!stopping && opt.stop && opt.stop->load()) {
-            stopping = true;
-            for (std::size_t r = 1; r < s.workers.size(); ++r)
-                if (!s.workers[r].lost) s.outbox.post(static_cast<int>(r), FarmTag::Stop);
+        if (!m_stopping && stopAsked()) {
+            m_stopping = true;
+            for (std::size_t r = 1; r < m_s.workers.size(); ++r)
+                if (!m_s.workers[r].lost) m_s.outbox.post(static_cast<int>(r), FarmTag::Stop);
         }
         while (auto m = tryReceive(MPI_ANY_SOURCE)) {
             handle(*m);
             busy = true;
         }
-        // Longest first, to the worker with the most free slots; none once a stop is asked for
-        // (a signal that came while the messages above were handled: the next pass says so).
-        while (!stopping && next < tasks.size() && !(opt.stop && opt.stop->load())) {
-            State::Worker* best = nullptr;
-            std::size_t best_rank = 0;
-            for (std::size_t r = 1; r < s.workers.size(); ++r) {
-                State::Worker& w = s.workers[r];
-                if (w.usable() && w.freeSlots() > 0 && (!best || w.freeSlots() > best->freeSlots()))
-                    best = &w, best_rank = r;
-            }
-            if (!best) break;
-            const std::size_t i = next++;
-            storeOf(i).markRunning(tasks[i].id, best->info.host, best->info.code_version);
-            AssignMessage a;
-            a.task_id = first_wire + static_cast<std::int64_t>(i);
-            a.spec = tasks[i].spec;
-            a.run_file = (runs[source[i]] / tasks[i].spec.run_file).string();
-            a.checkpoint_interval_s = opt.checkpoint_interval_s;
-            s.outbox.post(static_cast<int>(best_rank), FarmTag::Assign, encode(a));
-            best->held.push_back(i);
-            if (opt.progress) opt.progress->started(i);
+        // None once a stop is asked for (a signal that came while the messages above were
+        // handled: the next pass says so).
+        while (!m_stopping && !stopAsked() && assignOne())
             busy = true;
-        }
         std::size_t held = 0, alive = 0;
-        for (std::size_t r = 1; r < s.workers.size(); ++r) {
-            State::Worker& w = s.workers[r];
+        for (std::size_t r = 1; r < m_s.workers.size(); ++r) {
+            Worker& w = m_s.workers[r];
             if (w.lost) continue;
-            if (secondsSince(w.last_heard) > s.options.heartbeat_timeout_s) {
+            if (secondsSince(w.last_heard) > m_s.options.heartbeat_timeout_s) {
                 loseWorker(r);
                 continue;
             }
             held += w.held.size();
             alive += w.stopping ? 0 : 1;
         }
-        const bool nothing_to_hand_out = stopping || next >= tasks.size() || alive == 0;
+        const bool nothing_to_hand_out = m_stopping || m_next >= m_tasks.size() || alive == 0;
         if (nothing_to_hand_out && held == 0) break;
-        s.outbox.progress();
-        if (opt.progress) opt.progress->tick(strain_done);
-        if (opt.heartbeat) opt.heartbeat();
+        m_s.outbox.progress();
+        if (m_opt.progress) m_opt.progress->tick(m_strain_done);
+        if (m_opt.heartbeat) m_opt.heartbeat();
         if (!busy) pause();
     }
-    s.outbox.flush(1.0);
-    report.threads = slots();
-    report.wall_s = secondsSince(t0);
-    if (opt.progress) opt.progress->end(report.wall_s);
-    return report;
+    m_s.outbox.flush(1.0);
+    m_report.threads = slots();
+    m_report.wall_s = secondsSince(t0);
+    if (m_opt.progress) m_opt.progress->end(m_report.wall_s);
+    return m_report;
+}
+
+SweepReport FarmCoordinator::run(std::vector<SweepSource> sources, const SweepOptions& opt) {
+    return Run(*m_state, std::move(sources), opt).run();
 }
 
 // ---- ranks 1..K-1 ----

@@ -54,7 +54,8 @@ public:
     const std::vector<LostWorker>& lostWorkers() const noexcept;
 
 private:
-    struct State;
+    struct State; // the workers, lost ranks and wire ids, over every run
+    class Run;    // one run's tasks and their holders
     std::unique_ptr<State> m_state;
 };
 
