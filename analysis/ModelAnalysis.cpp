@@ -66,8 +66,10 @@ std::vector<ModelAnalysis> analyse(const std::vector<ResultRecord>& all_records,
         std::string held;
         for (const std::string& l : laws)
             held += (held.empty() ? "" : ", ") + l;
-        invalid("law: " + source + " holds no finished results of the " + options.law +
-                " law (it holds " + held + ")");
+        const std::string of_campaign =
+            options.campaign.empty() ? std::string() : " in campaign " + options.campaign;
+        invalid("law: " + source + " holds no finished results of the " + options.law + " law" +
+                of_campaign + " (it holds " + held + (of_campaign.empty() ? "" : " there") + ")");
     }
     std::vector<ModelAnalysis> out;
     for (ModelTable& t : buildModelTables(records)) {

@@ -187,10 +187,9 @@ struct PreparedRun {
 };
 
 PreparedRun prepareRun(std::vector<std::unique_ptr<DatabaseRun>>& dbs, const RunOptions& opt) {
-    // --checkpoint-interval is already in each campaign's value.
     int exit_code = 0;
     std::size_t open_dbs = 0;
-    double checkpoint_s = 0.0;
+    double checkpoint_s = 0.0; // --checkpoint-interval is already in each campaign's value
     for (auto& d : dbs) {
         // Every campaign of the database is prepared before any is reported: a later one with a
         // larger max_attempts may retry a task an earlier one counts as failed for good.

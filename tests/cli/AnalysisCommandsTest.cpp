@@ -638,6 +638,7 @@ TEST(AnalysisCommands, LawSelectsOneContactLawsResults) {
     EXPECT_EQ(linear.out.find("hertz"), std::string::npos) << linear.out;
     // The same linear model as without --law: its block of the two-law output, word for word.
     EXPECT_NE(both.out.find(linear.out), std::string::npos) << linear.out;
+    EXPECT_EQ(runJamsweep("fit " + db + " --campaign springs --law linear").out, linear.out);
     const Outcome hertz = runJamsweep("invert " + db + " --law hertz --format json");
     ASSERT_EQ(hertz.exit_code, 0) << hertz.out;
     EXPECT_EQ(hertz.out.find("\"linear\""), std::string::npos) << hertz.out;
@@ -651,6 +652,8 @@ TEST(AnalysisCommands, LawSelectsOneContactLawsResults) {
         {"fit " + syntheticDatabase().string() + " --law hertz",
          "law: " + syntheticDatabase().string() +
              " holds no finished results of the hertz law (it holds linear)"},
+        {"fit " + db + " --campaign springs --law hertz",
+         "holds no finished results of the hertz law in campaign springs (it holds linear there)"},
         {"invert " + db + " --law hooke", "unknown contact law 'hooke'"},
         {"report " + db + " --law hooke --out " + out.string(), "unknown contact law 'hooke'"},
     };
