@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -35,8 +36,14 @@ std::optional<std::filesystem::path> onPath(const std::string& program) {
     return std::nullopt;
 }
 
-// Runs argv (no shell) with stdout and stderr sent to `log`; returns the exit status.
-int spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
+// How a child ended: its exit status, or -1 with why it could not be run or did not exit.
+struct SpawnResult {
+    int status = -1;
+    std::string problem;
+};
+
+// Runs argv (no shell) with stdout and stderr sent to `log`.
+SpawnResult spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -49,11 +56,24 @@ int spawn(const std::vector<std::string>& args, const std::filesystem::path& log
     pid_t pid = 0;
     const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) return -1;
+    // glibc reports a failed exec or file action (the log not writable) as the returned errno.
+    if (rc != 0)
+        return {-1, "cannot run " + args[0] + " with its output to " + log.string() + ": " +
+                        std::strerror(rc)};
     int status = 0;
     while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        if (errno != EINTR) return {-1, "waiting for " + args[0] + ": " + std::strerror(errno)};
+    if (WIFEXITED(status)) return {WEXITSTATUS(status), ""};
+    if (WIFSIGNALED(status))
+        return {-1, args[0] + " was killed by signal " + std::to_string(WTERMSIG(status))};
+    return {-1, args[0] + " did not exit"};
+}
+
+// Removes a log this file's spawn wrote: a directory of that name (which made the spawn fail) is
+// the user's, not ours.
+void removeLog(const std::filesystem::path& log) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(log, ec)) std::filesystem::remove(log, ec);
 }
 
 std::string readAll(const std::filesystem::path& p) {
@@ -80,10 +100,14 @@ GnuplotProbe findGnuplot(const std::string& program) {
     if (ec) tmp = "/tmp";
     const std::filesystem::path log =
         tmp / ("jamsweep-gnuplot-probe-" + std::to_string(::getpid()) + ".log");
-    const int rc = spawn({found->string(), "-e", "set terminal pngcairo"}, log);
+    const SpawnResult rc = spawn({found->string(), "-e", "set terminal pngcairo"}, log);
     const std::string out = readAll(log);
-    std::filesystem::remove(log, ec);
-    if (rc != 0) {
+    removeLog(log);
+    if (!rc.problem.empty()) {
+        probe.problem = rc.problem;
+        return probe;
+    }
+    if (rc.status != 0) {
         probe.problem = found->string() + " cannot draw PNG (set terminal pngcairo failed: " +
                         out.substr(0, out.find('\n')) + ")";
         return probe;
@@ -104,19 +128,23 @@ void runGnuplot(const std::filesystem::path& program, const std::filesystem::pat
     for (char c : abs.parent_path().string())
         dir += c == '\'' ? std::string("''") : std::string(1, c); // gnuplot's quoting
     const std::string cd = "cd '" + dir + "'";
-    const int rc = spawn({program.string(), "-e", cd, abs.string()}, log);
+    const SpawnResult rc = spawn({program.string(), "-e", cd, abs.string()}, log);
     const std::string out = readAll(log);
-    if (rc != 0) {
-        std::string first = out;
-        while (!first.empty() && (first.back() == '\n' || first.back() == ' '))
-            first.pop_back();
-        const auto nl = first.rfind('\n');
-        if (nl != std::string::npos) first = first.substr(nl + 1);
-        std::filesystem::remove(log, ec);
+    removeLog(log);
+    if (!rc.problem.empty())
         throw Error(ErrorCode::RunFailed,
-                    "gnuplot failed on " + abs.filename().string() + ": " + first);
+                    "gnuplot failed on " + abs.filename().string() + ": " + rc.problem);
+    if (rc.status != 0) {
+        // gnuplot's last line is its error (the lines before it echo the offending command).
+        std::string last = out;
+        while (!last.empty() && (last.back() == '\n' || last.back() == ' '))
+            last.pop_back();
+        const auto nl = last.rfind('\n');
+        if (nl != std::string::npos) last = last.substr(nl + 1);
+        if (last.empty()) last = "exit status " + std::to_string(rc.status) + ", and no message";
+        throw Error(ErrorCode::RunFailed,
+                    "gnuplot failed on " + abs.filename().string() + ": " + last);
     }
-    std::filesystem::remove(log, ec);
 }
 
 } // namespace jamsweep::analysis

@@ -120,6 +120,7 @@ add_executable(analysis_tests
     analysis/CsvFileTest.cpp
     analysis/DirectComparisonTest.cpp
     analysis/EnergyBalanceTest.cpp
+    analysis/GnuplotTest.cpp
     analysis/InversionTest.cpp
     analysis/ModelAnalysisTest.cpp
     analysis/MonotoneInterpolantTest.cpp
