@@ -12,11 +12,14 @@
 #include <unistd.h>
 #include <vector>
 
+#include "Refusal.hpp"
 #include "RunBinary.hpp"
 #include "store/ResultStore.hpp"
 #include "tests/analysis/SyntheticTable.hpp"
 
 namespace fs = std::filesystem;
+using jamsweep::test::isRefusal;
+using jamsweep::test::lineCount;
 using jamsweep::test::Outcome;
 using jamsweep::test::runJamsweep;
 
@@ -136,10 +139,6 @@ double jsonNumber(const std::string& json, const std::string& key) {
     return std::stod(m[1]);
 }
 
-int lines(const std::string& s) {
-    return jamsweep::test::lineCount(s);
-}
-
 } // namespace
 
 TEST(FitCommand, RecoversTheSyntheticModelFromADatabase) {
@@ -223,7 +222,7 @@ TEST(InvertCommand, ReportsOutOfRangePointsAndFitsPhi) {
     const Outcome o = runJamsweep("invert --db " + syntheticDatabase().string() +
                                   " --pi 1e-3 --pi 50 --format csv");
     ASSERT_EQ(o.exit_code, 0) << o.out;
-    EXPECT_EQ(lines(o.out), 1 + 2 * 9) << o.out; // header + 9 Gamma values per target
+    EXPECT_EQ(lineCount(o.out), 1 + 2 * 9) << o.out; // header + 9 Gamma values per target
     EXPECT_NE(o.out.find(",above_range,"), std::string::npos) << o.out;
     EXPECT_NE(o.out.find(",ok,"), std::string::npos) << o.out;
     const Outcome j =
@@ -274,15 +273,11 @@ TEST(AnalysisCommands, BadInputGetsOneLineAndExitCode2) {
         {"topup --db " + db + " --out /nonexistent-jamsweep-dir/x.toml", "is not a directory"},
         {"report --db " + db, "--out"},
     };
-    for (const auto& [args, word] : cases) {
-        const Outcome o = runJamsweep(args);
-        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
-        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
-    }
+    for (const auto& [args, word] : cases)
+        EXPECT_TRUE(isRefusal(runJamsweep(args), 2, word)) << args;
     const Outcome missing = runJamsweep("fit --db /nonexistent/x.sqlite");
     EXPECT_NE(missing.exit_code, 0);
-    EXPECT_EQ(lines(missing.out), 1) << missing.out;
+    EXPECT_EQ(lineCount(missing.out), 1) << missing.out;
     EXPECT_FALSE(fs::exists("/nonexistent/x.sqlite"));
 }
 
@@ -657,12 +652,8 @@ TEST(AnalysisCommands, LawSelectsOneContactLawsResults) {
         {"invert " + db + " --law hooke", "unknown contact law 'hooke'"},
         {"report " + db + " --law hooke --out " + out.string(), "unknown contact law 'hooke'"},
     };
-    for (const auto& [args, word] : refused) {
-        const Outcome o = runJamsweep(args);
-        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
-        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
-    }
+    for (const auto& [args, word] : refused)
+        EXPECT_TRUE(isRefusal(runJamsweep(args), 2, word)) << args;
 }
 
 TEST(TopUpCommand, WritesACampaignOfNewSeedsThatRunsAndCombines) {

@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "Refusal.hpp"
 #include "RunBinary.hpp"
 #include "store/ResultStore.hpp"
 #include "store/RunFile.hpp"
@@ -22,6 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using jamsweep::test::isRefusal;
+using jamsweep::test::lineCount;
 using jamsweep::test::Outcome;
 
 Outcome sh(const std::string& args) {
@@ -65,10 +68,6 @@ const fs::path& smallCampaign() {
         return d;
     }();
     return dir;
-}
-
-int lines(const std::string& s) {
-    return jamsweep::test::lineCount(s);
 }
 
 // status prints the particle-steps left as %.2e; this is that text as a regex (the mantissa's
@@ -133,10 +132,7 @@ TEST(RunCommand, BadCampaignFilesAreRefusedWithExitCode2AndWriteNothing) {
     };
     for (const auto& [text, key] : cases) {
         std::ofstream(d / "bad.toml") << text;
-        const Outcome o = sh("run " + (d / "bad.toml").string());
-        EXPECT_EQ(o.exit_code, 2) << o.out;
-        EXPECT_EQ(lines(o.out), 1) << o.out;
-        EXPECT_NE(o.out.find(key), std::string::npos) << o.out;
+        EXPECT_TRUE(isRefusal(sh("run " + (d / "bad.toml").string()), 2, key)) << text;
         EXPECT_FALSE(fs::exists(d / "x.sqlite")) << "nothing may be written";
         EXPECT_FALSE(fs::exists(d / "x.runs"));
     }
@@ -155,7 +151,7 @@ TEST(RunCommand, MpiWithoutWorkersOrWithoutMpiIsRefused) {
         EXPECT_NE(o.out.find("at least 2 ranks"), std::string::npos) << o.out;
     } else {
         EXPECT_NE(o.out.find("built without MPI"), std::string::npos) << o.out;
-        EXPECT_EQ(lines(o.out), 1) << o.out;
+        EXPECT_EQ(lineCount(o.out), 1) << o.out;
     }
     EXPECT_FALSE(fs::exists(d / "small.sqlite"));
 }
@@ -178,9 +174,7 @@ TEST(RunCommand, NumericOptionsOutOfRangeSayWhatTheyWant) {
     };
     for (const auto& [args, message] : cases) {
         const Outcome o = sh(args);
-        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
-        EXPECT_NE(o.out.find(message), std::string::npos) << args << "\n" << o.out;
+        EXPECT_TRUE(isRefusal(o, 2, message)) << args;
         EXPECT_LT(o.out.size(), 200u) << args << "\n" << o.out;
     }
     EXPECT_FALSE(fs::exists(d / "small.sqlite"));
@@ -216,7 +210,7 @@ TEST(RunCommand, TwoDatabasesOfOneStemDoNotShareTheirRunFiles) {
     const std::string runs_before = jamsweep::test::slurp(d / "c.runs" / ".database");
     const Outcome second = sh("run " + (d / "c.toml").string() + " --db " + (d / "c.db").string());
     EXPECT_EQ(second.exit_code, 4) << second.out;
-    EXPECT_EQ(lines(second.out), 1) << second.out;
+    EXPECT_EQ(lineCount(second.out), 1) << second.out;
     EXPECT_NE(second.out.find("holds the run files of"), std::string::npos) << second.out;
     EXPECT_FALSE(fs::exists(d / "c.db")) << "nothing may be created";
     EXPECT_FALSE(fs::exists(d / "c.db.lock")) << "nor a lock file beside it";
@@ -226,7 +220,7 @@ TEST(RunCommand, TwoDatabasesOfOneStemDoNotShareTheirRunFiles) {
     const Outcome rerun = sh("fill-correlations --rerun " + (d / "c.db").string());
     EXPECT_EQ(rerun.exit_code, 4) << rerun.out;
     EXPECT_NE(rerun.out.find("holds the run files of"), std::string::npos) << rerun.out;
-    EXPECT_EQ(lines(rerun.out), 1) << rerun.out;
+    EXPECT_EQ(lineCount(rerun.out), 1) << rerun.out;
     EXPECT_FALSE(fs::exists(d / "c.db.rerun.lock"));
     const Outcome dry = sh("fill-correlations --rerun --dry-run " + (d / "c.db").string());
     EXPECT_EQ(dry.exit_code, 4) << "a dry run says what the run would: " << dry.out;
@@ -261,7 +255,7 @@ TEST(QueryCommand, CsvHasTheResultsColumnsAndFullPrecision) {
     const fs::path db = smallCampaign() / "small.sqlite";
     const Outcome o = sh("query " + db.string() + " --format csv");
     ASSERT_EQ(o.exit_code, 0) << o.out;
-    EXPECT_EQ(lines(o.out), 5) << o.out; // header and four tasks
+    EXPECT_EQ(lineCount(o.out), 5) << o.out; // header and four tasks
     EXPECT_EQ(
         o.out.rfind("campaign,law,n,eta,dt,nu,gamma,seed,sigma,sigma_err,pi,pi_err,temperature,"
                     "temperature_err,coordination,coordination_err,strain",
@@ -306,11 +300,9 @@ TEST(QueryCommand, ADatabaseDamagedPastItsHeaderIsNamed) {
     }
     const std::string before = jamsweep::test::slurp(d / "c.sqlite");
     for (const char* command : {"query", "fit"}) {
-        const Outcome o = sh(std::string(command) + " " + (d / "c.sqlite").string());
-        EXPECT_EQ(o.exit_code, 4) << command << ": " << o.out;
-        EXPECT_EQ(lines(o.out), 1) << command << ": " << o.out;
-        EXPECT_NE(o.out.find("c.sqlite: the database is damaged"), std::string::npos)
-            << command << ": " << o.out;
+        EXPECT_TRUE(isRefusal(sh(std::string(command) + " " + (d / "c.sqlite").string()), 4,
+                              "c.sqlite: the database is damaged"))
+            << command;
     }
     EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
 }
@@ -323,7 +315,7 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
     EXPECT_EQ(sel.out, "n\n4\n");
     const Outcome del = sh("query " + db.string() + " --sql \"DELETE FROM task_results\"");
     EXPECT_EQ(del.exit_code, 2) << del.out;
-    EXPECT_EQ(lines(del.out), 1) << del.out;
+    EXPECT_EQ(lineCount(del.out), 1) << del.out;
     EXPECT_NE(del.out.find("not a read-only statement"), std::string::npos) << del.out;
     // VACUUM INTO writes another file, which SQLite would create before query_only stops it.
     const fs::path copy = db.parent_path() / "vacuumed.sqlite";
@@ -342,17 +334,15 @@ TEST(QueryCommand, SqlIsReadOnlyAndLeavesTheDatabaseUnchanged) {
     EXPECT_EQ(sh("query " + db.string() + " --format json --sql \"SELECT 1 AS a, 2 AS a\"").out,
               "[\n{\"a\": 1, \"a_2\": 2}\n]\n");
     // SQL that does not prepare is bad input (exit 2), in SQLite's words.
-    const Outcome typo = sh("query " + db.string() + " --sql \"SELEC 1\"");
-    EXPECT_EQ(typo.exit_code, 2) << typo.out;
-    EXPECT_EQ(lines(typo.out), 1) << typo.out;
-    EXPECT_NE(typo.out.find("sql: near \"SELEC\": syntax error"), std::string::npos) << typo.out;
+    EXPECT_TRUE(isRefusal(sh("query " + db.string() + " --sql \"SELEC 1\""), 2,
+                          "sql: near \"SELEC\": syntax error"));
     EXPECT_NE(sh("query " + db.string() + " --sql \"SELECT nosuch FROM results\"")
                   .out.find("sql: no such column: nosuch"),
               std::string::npos);
     for (const char* bad : {"\"\"", "\"SELECT 1; SELECT 2\""}) {
         const Outcome o = sh("query " + db.string() + " --sql " + bad);
         EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.out;
-        EXPECT_EQ(lines(o.out), 1) << o.out;
+        EXPECT_EQ(lineCount(o.out), 1) << o.out;
     }
     EXPECT_EQ(
         sh("query " + db.string() + " --format json --sql \"SELECT 9223372036854775807 AS big\"")
@@ -372,7 +362,7 @@ TEST(QueryCommand, BoundsPrintedToSixDigitsSelectTheirGridValue) {
                          " --format csv --gamma-min 0.0562341 --gamma-max 0.0562341 --nu-min "
                          "0.64 --nu-max 0.64");
     ASSERT_EQ(o.exit_code, 0) << o.out;
-    EXPECT_EQ(lines(o.out), 2) << o.out; // the header and the one task at nu 0.64
+    EXPECT_EQ(lineCount(o.out), 2) << o.out; // the header and the one task at nu 0.64
     EXPECT_NE(o.out.find(",0.0562341325"), std::string::npos) << o.out;
 }
 
@@ -396,12 +386,8 @@ TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
         {"query " + db + " --gamma-min 0.1 --gamma-max 0.01",
          "gamma-min 0.1 is above gamma-max 0.01: the range is empty"},
     };
-    for (const auto& [args, word] : cases) {
-        const Outcome o = sh(args);
-        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
-        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
-    }
+    for (const auto& [args, word] : cases)
+        EXPECT_TRUE(isRefusal(sh(args), 2, word)) << args;
     // A campaign file with --db: that campaign's rows of that database, not every campaign's.
     const fs::path shared = freshDir("shared-query") / "shared.sqlite";
     fs::copy_file(dir / "small.sqlite", shared);
@@ -414,11 +400,11 @@ TEST(QueryCommand, ConflictingOrUnknownSelectionsAreRefused) {
                   .exit_code,
               0);
     const Outcome all = sh("query " + shared.string() + " --format csv");
-    EXPECT_EQ(lines(all.out), 7) << all.out; // header, small's 4 and other's 2
+    EXPECT_EQ(lineCount(all.out), 7) << all.out; // header, small's 4 and other's 2
     const Outcome one = sh("query " + (shared.parent_path() / "other.toml").string() + " --db " +
                            shared.string() + " --format csv");
     ASSERT_EQ(one.exit_code, 0) << one.out;
-    EXPECT_EQ(lines(one.out), 3) << one.out;
+    EXPECT_EQ(lineCount(one.out), 3) << one.out;
     EXPECT_EQ(one.out.find("\nsmall,"), std::string::npos) << one.out;
 }
 
@@ -446,7 +432,7 @@ TEST(QueryCommand, SeveralDatabasesAreOneTable) {
     }
     const Outcome all = sh("query " + copy + " " + small + " " + other_db + " --format csv");
     ASSERT_EQ(all.exit_code, 0) << all.out;
-    EXPECT_EQ(lines(all.out), 7) << all.out; // header, small's 4 once, other's 2
+    EXPECT_EQ(lineCount(all.out), 7) << all.out; // header, small's 4 once, other's 2
     // Ordered by campaign, then nu and Gamma: other's rows first although its database is last.
     EXPECT_EQ(all.out.find("\nother,"), all.out.find('\n')) << all.out;
     EXPECT_LT(all.out.rfind("\nother,"), all.out.find("\nsmall,")) << all.out;
@@ -461,7 +447,7 @@ TEST(QueryCommand, SeveralDatabasesAreOneTable) {
                       .out.substr(sh("query " + small + " --format csv").out.find('\n') + 1));
     const Outcome filtered =
         sh("query " + small + " " + other_db + " --format csv --nu-min 0.61 --nu-max 0.63");
-    EXPECT_EQ(lines(filtered.out), 3) << filtered.out;
+    EXPECT_EQ(lineCount(filtered.out), 3) << filtered.out;
     EXPECT_NE(sh("query " + small + " " + other_db + " --campaign small --format csv")
                   .out.find("\nsmall,"),
               std::string::npos);
@@ -473,15 +459,11 @@ TEST(QueryCommand, SeveralDatabasesAreOneTable) {
         {"query " + (d / "other.toml").string() + " " + small + " --db " + other_db,
          "db: with --db give one campaign file"},
     };
-    for (const auto& [args, word] : refused) {
-        const Outcome o = sh(args);
-        EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << "\n" << o.out;
-        EXPECT_NE(o.out.find(word), std::string::npos) << args << "\n" << o.out;
-    }
+    for (const auto& [args, word] : refused)
+        EXPECT_TRUE(isRefusal(sh(args), 2, word)) << args;
     const Outcome missing = sh("query " + small + " " + (d / "nosuch.sqlite").string());
     EXPECT_EQ(missing.exit_code, 4) << missing.out;
-    EXPECT_EQ(lines(missing.out), 1) << missing.out;
+    EXPECT_EQ(lineCount(missing.out), 1) << missing.out;
     EXPECT_NE(missing.out.find("nosuch.sqlite: no such database"), std::string::npos);
 }
 
@@ -907,7 +889,7 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
               std::string::npos)
         << o.out;
     // header, two rows, total, the legend, a line per database, the union
-    EXPECT_EQ(lines(o.out), 8) << o.out;
+    EXPECT_EQ(lineCount(o.out), 8) << o.out;
     // One database: no total row. --db is the database of the campaign file given, not another
     // one besides the file's own.
     EXPECT_EQ(sh("status " + a).out.find("total"), std::string::npos);
@@ -916,12 +898,12 @@ TEST(StatusCommand, SeveralDatabasesGetATotalRowAndTheParticleStepsLeft) {
     ASSERT_EQ(with_db.exit_code, 0) << with_db.out;
     EXPECT_EQ(with_db.out.find("total"), std::string::npos) << with_db.out;
     EXPECT_TRUE(std::regex_search(with_db.out, row_b)) << with_db.out;
-    EXPECT_EQ(lines(with_db.out), 4) << with_db.out; // header, the row, the legend, processes
+    EXPECT_EQ(lineCount(with_db.out), 4) << with_db.out; // header, the row, the legend, processes
     // A missing one among them is refused before anything is printed (a storage error, exit code
     // 4, as for every command that reads a database).
     const Outcome bad = sh("status " + a + " " + (d / "missing.sqlite").string());
     EXPECT_EQ(bad.exit_code, 4) << bad.out;
-    EXPECT_EQ(lines(bad.out), 1) << bad.out;
+    EXPECT_EQ(lineCount(bad.out), 1) << bad.out;
     EXPECT_NE(bad.out.find("missing.sqlite"), std::string::npos) << bad.out;
     // Finished tasks but no process recorded (run by a build before schema 3 kept them, or
     // copied in): said so, not "no process has run it".
@@ -1025,7 +1007,7 @@ TEST(FillCorrelationsCommand, RecomputesTheCorrelationFromTheRunFilesBitForBit) 
         auto lock = jamsweep::ResultStore::lockForWriting(d / "c.sqlite");
         const Outcome busy = sh("fill-correlations " + (d / "c.sqlite").string());
         EXPECT_NE(busy.exit_code, 0) << busy.out;
-        EXPECT_EQ(lines(busy.out), 1) << busy.out;
+        EXPECT_EQ(lineCount(busy.out), 1) << busy.out;
     }
     const Outcome o = sh("fill-correlations " + (d / "c.sqlite").string());
     ASSERT_EQ(o.exit_code, 0) << o.out;
@@ -1132,7 +1114,7 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
     for (const char* option : {"--gamma-min 0.01", "--checkpoint-interval 30", "--dry-run"}) {
         const Outcome bad = sh("fill-correlations " + db + " " + option);
         EXPECT_EQ(bad.exit_code, 2) << option << ": " << bad.out;
-        EXPECT_EQ(lines(bad.out), 1) << bad.out;
+        EXPECT_EQ(lineCount(bad.out), 1) << bad.out;
     }
     // A dry run lists the four (no run file at all) and runs and writes nothing; --gamma-min above
     // 0.02 leaves the two at 0.05.
@@ -1164,7 +1146,7 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
           "--rerun --gamma-max -1", "--rerun --nu-max 64"}) {
         const Outcome empty = sh("fill-correlations " + db + " " + option);
         EXPECT_EQ(empty.exit_code, 2) << option << ": " << empty.out;
-        EXPECT_EQ(lines(empty.out), 1) << empty.out;
+        EXPECT_EQ(lineCount(empty.out), 1) << empty.out;
     }
     EXPECT_NE(sh("fill-correlations " + db + " --rerun --gamma-max -1")
                   .out.find("gamma_max -1: must be a positive number"),
@@ -1183,7 +1165,7 @@ TEST(FillCorrelationsCommand, RerunWritesTheGoneRunFilesAgainAndFillsOnlyWhatItR
         auto other = jamsweep::rerunLock(d / "c.sqlite");
         const Outcome twice = sh("fill-correlations --rerun " + db);
         EXPECT_EQ(twice.exit_code, 4) << twice.out;
-        EXPECT_EQ(lines(twice.out), 1) << twice.out;
+        EXPECT_EQ(lineCount(twice.out), 1) << twice.out;
         EXPECT_FALSE(fs::exists(d / "c.runs"));
     }
     {
@@ -1429,7 +1411,8 @@ gamma = [5e-2]
                          " --format csv --sql \"SELECT campaign, ensemble, nu, nu_err, pi_target "
                          "FROM results ORDER BY campaign, nu\"");
     ASSERT_EQ(o.exit_code, 0) << o.out;
-    EXPECT_EQ(lines(o.out), 6) << o.out; // header, one constant-pressure and four constant-volume
+    EXPECT_EQ(lineCount(o.out), 6)
+        << o.out; // header, one constant-pressure and four constant-volume
     EXPECT_NE(o.out.find("cp,constant-pressure,0.6"), std::string::npos) << o.out;
     EXPECT_NE(o.out.find("small,constant-volume,0.59999999999999998,,\n"), std::string::npos)
         << o.out;
@@ -1555,11 +1538,11 @@ TEST(RunCommand, SeveralCampaignFilesRunAsOneSweep) {
     const std::string s_db = (d / "s.sqlite").string();
     const Outcome twice = sh("run " + a + " " + a + " --db " + s_db);
     EXPECT_EQ(twice.exit_code, 0) << twice.out;
-    EXPECT_EQ(lines(twice.out), 1) << twice.out;
+    EXPECT_EQ(lineCount(twice.out), 1) << twice.out;
     write("a", "1e-2, 5e-2, 3e-2");
     const Outcome edited = sh("resume " + a + " " + s_db + " --db " + s_db);
     EXPECT_EQ(edited.exit_code, 2) << edited.out;
-    EXPECT_EQ(lines(edited.out), 1) << edited.out;
+    EXPECT_EQ(lineCount(edited.out), 1) << edited.out;
     EXPECT_NE(edited.out.find("campaign 'a' is also named by another target"), std::string::npos)
         << edited.out;
     jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "s.sqlite");
@@ -1663,9 +1646,7 @@ TEST(RunCommand, ARetryThatFailsAgainIsAFailureOfTheRun) {
 TEST(Cli, AMisspeltCommandIsNamedWithTheCommandsThereAre) {
     for (const char* args : {"combine", "querry x.sqlite", "combine --help"}) {
         const Outcome o = sh(args);
-        EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << ": " << o.out;
-        EXPECT_NE(o.out.find("unknown command '"), std::string::npos) << args << ": " << o.out;
+        EXPECT_TRUE(isRefusal(o, 2, "unknown command '")) << args;
         EXPECT_NE(o.out.find("query, fit, invert, report"), std::string::npos) << o.out;
     }
     EXPECT_EQ(sh("query --help").exit_code, 0);
@@ -1675,21 +1656,11 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheCommandsThereAre) {
 // first: `run --bogus` said "files is required"), before the command too; a value that begins
 // with '-' is the option's, not an unknown option.
 TEST(Cli, AnUnknownOptionIsNamedBeforeAMissingArgument) {
-    for (const char* args : {"run --bogus", "resume --threads 2 -x", "slurm --bogus=1", "--bogus",
-                             "--threads 4 run"}) {
-        const Outcome o = sh(args);
-        EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
-        EXPECT_EQ(lines(o.out), 1) << args << ": " << o.out;
-        EXPECT_NE(o.out.find("The following argument was not expected: -"), std::string::npos)
-            << args << ": " << o.out;
-    }
-    for (const char* args : {"run --threads 2", "run --db -x.sqlite"}) {
-        const Outcome missing = sh(args);
-        EXPECT_EQ(missing.exit_code, 2) << args << ": " << missing.out;
-        EXPECT_EQ(lines(missing.out), 1) << args << ": " << missing.out;
-        EXPECT_NE(missing.out.find("files is required"), std::string::npos)
-            << args << ": " << missing.out;
-    }
+    for (const char* args :
+         {"run --bogus", "resume --threads 2 -x", "slurm --bogus=1", "--bogus", "--threads 4 run"})
+        EXPECT_TRUE(isRefusal(sh(args), 2, "The following argument was not expected: -")) << args;
+    for (const char* args : {"run --threads 2", "run --db -x.sqlite"})
+        EXPECT_TRUE(isRefusal(sh(args), 2, "files is required")) << args;
 }
 
 // The commands status suggests are shell words: a campaign in a directory with a space (and a

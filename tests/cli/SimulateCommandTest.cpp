@@ -5,9 +5,12 @@
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
+#include <utility>
 
+#include "Refusal.hpp"
 #include "RunBinary.hpp"
 
+using jamsweep::test::isRefusal;
 using jamsweep::test::lineCount;
 using jamsweep::test::Outcome;
 using jamsweep::test::runJamsweep;
@@ -60,9 +63,7 @@ TEST(SimulateCommand, BadInputIsOneLineNamingTheArgumentWithExitCode2) {
           Case{"--nu 0.64 --gamma 1e-3 --law hooke", "law"}, Case{"--nu abc --gamma 1e-3", "--nu"},
           Case{"--gamma 1e-3", "--nu"}, Case{"--nu nan --gamma 1e-3", "nu"}}) {
         const Outcome o = runJamsweep(std::string("simulate ") + c.args);
-        EXPECT_EQ(o.exit_code, 2) << c.args << ": " << o.out;
-        EXPECT_EQ(lineCount(o.out), 1) << c.args << ": " << o.out;
-        EXPECT_NE(o.out.find(c.names), std::string::npos) << c.args << ": " << o.out;
+        EXPECT_TRUE(isRefusal(o, 2, c.names)) << c.args;
         EXPECT_EQ(o.out.rfind("jamsweep: error: ", 0), 0u) << o.out;
     }
 }
@@ -91,12 +92,15 @@ TEST(SimulateCommand, ConstantPressureJsonAddsTheMeasuredNu) {
 }
 
 TEST(SimulateCommand, BadConstantPressureInputGetsExitCode2) {
-    for (const char* args : {"--pi 0 --gamma 1e-2", "--pi -0.01 --gamma 1e-2",
-                             "--pi nan --gamma 1e-2", "--pi 0.02 --gamma 1e-2 --barostat-strain 0",
-                             "--nu 0.64 --gamma 1e-2 --barostat-strain 1"}) {
+    const std::pair<const char*, const char*> cases[] = {
+        {"--pi 0 --gamma 1e-2", "pi must be > 0, got 0"},
+        {"--pi -0.01 --gamma 1e-2", "pi must be > 0, got -0.01"},
+        {"--pi nan --gamma 1e-2", "pi must be > 0, got nan"},
+        {"--pi 0.02 --gamma 1e-2 --barostat-strain 0", "barostat-strain must be > 0, got 0"},
+        {"--nu 0.64 --gamma 1e-2 --barostat-strain 1", "--barostat-strain needs --pi"}};
+    for (const auto& [args, words] : cases) {
         const Outcome o = runJamsweep(std::string("simulate ") + args);
-        EXPECT_EQ(o.exit_code, 2) << args << ": " << o.out;
-        EXPECT_EQ(lineCount(o.out), 1) << args << ": " << o.out;
+        EXPECT_TRUE(isRefusal(o, 2, words)) << args;
         EXPECT_EQ(o.out.rfind("jamsweep: error: ", 0), 0u) << o.out;
     }
 }

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
 
+#include "Refusal.hpp"
 #include "RunBinary.hpp"
 
 namespace fs = std::filesystem;
@@ -97,12 +99,15 @@ TEST(SlurmCommand, RefusesABadTimeOrCampaignAndWritesNothing) {
     o = runJamsweep("slurm " + (d / "c.toml").string() + " --partition 'a;rm'");
     EXPECT_EQ(o.exit_code, 2) << o.out;
     // Within the 2 minutes the script keeps for checkpointing; an empty name; a directory.
-    for (const std::string& bad : {std::string(" --time 00:02:00"), std::string(" --partition ''"),
-                                   std::string(" --account ''"), " --output " + d.string()}) {
-        o = runJamsweep("slurm " + (d / "c.toml").string() + bad);
-        EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.out;
-        EXPECT_EQ(jamsweep::test::lineCount(o.out), 1) << bad << ": " << o.out;
-    }
+    const std::pair<std::string, std::string> refused[] = {
+        {" --time 00:02:00", "--time 00:02:00: within the 2 minutes before the limit"},
+        {" --partition ''", "--partition '': not a partition name"},
+        {" --account ''", "--account '': not an account name"},
+        {" --output " + d.string(), ": a directory; give the script's file name"}};
+    for (const auto& [bad, words] : refused)
+        EXPECT_TRUE(jamsweep::test::isRefusal(runJamsweep("slurm " + (d / "c.toml").string() + bad),
+                                              2, words))
+            << bad;
     std::ofstream(d / "broken.toml") << "[campaign]\nname = \"broken\"\n";
     o = runJamsweep("slurm " + (d / "broken.toml").string());
     EXPECT_EQ(o.exit_code, 2) << o.out;
