@@ -52,7 +52,7 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads,
     m_done = m_failed = m_running = m_interrupted = 0;
     m_done_cost = 0.0;
     m_slot_s = 0.0;
-    m_start = m_last_draw = m_last_count = std::chrono::steady_clock::now();
+    m_start = m_last_draw = m_last_count = m_clock();
     stamp();
     std::fprintf(m_out, "jamsweep: %zu task%s to run on %d thread%s\n", tasks.size(),
                  tasks.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
@@ -60,7 +60,7 @@ void Progress::begin(const std::vector<TaskRow>& tasks, int threads,
 }
 
 void Progress::countSlots() {
-    const auto now = std::chrono::steady_clock::now();
+    const auto now = m_clock();
     m_slot_s += m_running * std::chrono::duration<double>(now - m_last_count).count();
     m_last_count = now;
 }
@@ -131,7 +131,7 @@ void Progress::tick(const std::vector<std::atomic<double>>& strain_done) {
                 m_baseline[i] = std::min(1.0, done / (c.equilibrate_strain + c.production_strain));
         }
     countSlots();
-    const auto now = std::chrono::steady_clock::now();
+    const auto now = m_clock();
     const std::chrono::duration<double> interval =
         m_live ? std::chrono::duration<double>(0.25) : m_log_interval;
     if (now - m_last_draw < interval) return;

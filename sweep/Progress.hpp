@@ -4,7 +4,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "store/ResultStore.hpp"
@@ -18,9 +20,15 @@ inline constexpr double kDefaultLogIntervalS = 600.0;
 
 class Progress {
 public:
+    using TimePoint = std::chrono::steady_clock::time_point;
+    // The time the ETA is measured by: the steady clock, or a test's own.
+    using Clock = std::function<TimePoint()>;
+
     // live: redraw one line with '\r'; otherwise print log lines.
-    Progress(std::FILE* out, bool live, double log_interval_s = kDefaultLogIntervalS)
-        : m_out(out), m_live(live), m_log_interval(log_interval_s) {}
+    Progress(
+        std::FILE* out, bool live, double log_interval_s = kDefaultLogIntervalS,
+        Clock clock = [] { return std::chrono::steady_clock::now(); })
+        : m_out(out), m_live(live), m_log_interval(log_interval_s), m_clock(std::move(clock)) {}
 
     // labels (one per task, or none): named after the task in its lines, when a sweep runs the
     // tasks of several databases.
@@ -41,6 +49,7 @@ private:
     std::FILE* m_out;
     bool m_live;
     std::chrono::duration<double> m_log_interval;
+    Clock m_clock;
     const std::vector<TaskRow>* m_tasks = nullptr;
     std::vector<std::string> m_labels;
     std::vector<int> m_state; // 0 waiting, 1 running, 2 done, 3 failed, 4 interrupted
@@ -55,7 +64,7 @@ private:
     // Seconds of running tasks summed over the slots (one task a slot), for the work a slot does
     // in a second: the largest task left takes its own time on one slot, whatever the rest.
     double m_slot_s = 0.0;
-    std::chrono::steady_clock::time_point m_start, m_last_draw, m_last_count;
+    TimePoint m_start, m_last_draw, m_last_count;
     void countSlots(); // adds the running tasks' time since the last count to m_slot_s
 };
 

@@ -6,9 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <regex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "sweep/Progress.hpp"
@@ -100,34 +98,28 @@ TEST(Progress, AResumedTaskThatEndsBeforeAnyTickCountsOnlyWhatWasRunHere) {
 }
 
 // A task runs on one slot: with a large task running beside a small one, the ETA is at least the
-// large task's rest at the pace of one slot, not the work left spread over both slots.
+// large task's rest at the pace of one slot, not the work left spread over both slots. The clock
+// is the test's, so that the ETA is exact whatever the machine's load.
 TEST(Progress, TheEtaIsNoShorterThanTheLargestTaskLeftOnOneSlot) {
     std::FILE* f = std::tmpfile();
     ASSERT_NE(f, nullptr);
     std::vector<TaskRow> tasks = twoTasks();
     tasks[0].spec.cost = 10e9; // ten times the other
     std::vector<std::atomic<double>> strain(tasks.size());
-    Progress p(f, /*live=*/false, /*log_interval_s=*/0.0);
-    const auto t0 = std::chrono::steady_clock::now();
+    Progress::TimePoint now{};
+    Progress p(f, /*live=*/false, /*log_interval_s=*/0.0, [&now] { return now; });
     p.begin(tasks, 2);
     p.started(0);
     p.started(1);
     strain[0] = strain[1] = 1e-9; // first seen fresh (the first strain a task reports is its start)
     p.tick(strain);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-    // In t >= 1 s: 5% of the large task and half of the small one, 0.5e9 each, on two slots.
+    now += std::chrono::seconds(10);
+    // In 10 s: 5% of the large task and half of the small one, 0.5e9 each, on two slots.
     strain[0] = 0.5, strain[1] = 5.0;
     p.tick(strain);
-    const double t_max =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string line = lastLine(written(f));
     std::fclose(f);
-    if (19 * 1.0 - 1 <= 10 * t_max) GTEST_SKIP() << "too slow a machine to tell the two apart";
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(line, m, std::regex("ETA (([0-9]+)m)?([0-9]+)s$"))) << line;
-    const double eta = (m[2].matched ? 60 * std::stod(m[2]) : 0.0) + std::stod(m[3]);
-    // One slot does 0.5e9 in t: the large task's 9.5e9 left take 19 t. Spread over both slots,
-    // the 10e9 left would take 10 t.
-    EXPECT_GE(eta, 19 * 1.0 - 1) << line;
-    EXPECT_LE(eta, 19 * t_max + 1) << line;
+    // One slot does 0.5e9 in 10 s: the large task's 9.5e9 left take 190 s. Spread over both
+    // slots, the 10e9 left would take 100 s.
+    EXPECT_TRUE(line.ends_with("ETA 3m10s")) << line;
 }
