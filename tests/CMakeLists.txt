@@ -85,6 +85,10 @@ if(Python3_FOUND)
     # The README's table of the paper against jamsweep is docs/results/report.md's, copied.
     add_test(NAME docs.ReadmeTableIsTheReports
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/readme-table.py --check)
+    # The build's version: "-dirty" for changed sources, not for the campaign's snapshots.
+    add_test(NAME build.VersionIsDirtyOnlyForSources
+        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/cmake/version_test.py
+                --cmake ${CMAKE_COMMAND} --script ${PROJECT_SOURCE_DIR}/cmake/Version.cmake)
     # The arithmetic of the result-check scripts in bench/ against closed forms.
     add_test(NAME bench.EnsembleShift
         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/ensemble_shift_test.py)
