@@ -1,5 +1,6 @@
 add_library(jamsweep_store
     Database.cpp
+    DatabaseHeader.cpp
     Statement.cpp
     Transaction.cpp
     ProcessLock.cpp

@@ -1,4 +1,5 @@
 #include "store/ResultStore.hpp"
+#include "store/DatabaseHeader.hpp"
 #include "store/RunsDirectory.hpp"
 #include "store/Transaction.hpp"
 #include "store/UtcTime.hpp"
@@ -7,7 +8,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <system_error>
 
@@ -211,6 +214,33 @@ CREATE TEMP VIEW results AS
 SELECT *, 'constant-volume' AS ensemble, NULL AS pi_target, NULL AS nu_err FROM main.results;
 )sql";
 
+Error notAJamsweepDatabase(const std::filesystem::path& path, std::int64_t application_id) {
+    return Error(ErrorCode::Storage, path.string() + ": not a jamsweep database (SQLite " +
+                                         "application_id " + std::to_string(application_id) + ")");
+}
+
+Error unsupportedSchema(const std::filesystem::path& path, std::int64_t version) {
+    return Error(ErrorCode::Storage, path.string() + ": schema version " + std::to_string(version) +
+                                         " is not supported (this jamsweep reads versions 1 to " +
+                                         std::to_string(kSchemaVersion) + ")");
+}
+
+// What the file's own header settles, before SQLite opens it (and makes a -wal and -shm beside a
+// WAL file): another format, another program's database, a newer schema. The main file's header
+// may lag its -wal, so a version it gives that this build reads is checked again once opened.
+void refuseByHeader(const std::filesystem::path& path) {
+    const std::optional<DatabaseHeader> h = readDatabaseHeader(path);
+    if (!h) return; // empty or short: SQLite's to judge
+    if (!h->sqlite)
+        throw Error(ErrorCode::Storage,
+                    path.string() + ": not a jamsweep database (not an " + "SQLite file)");
+    if (h->application_id != 0 && h->application_id != kApplicationId)
+        throw notAJamsweepDatabase(path, h->application_id);
+    if (h->application_id == kApplicationId &&
+        (h->user_version < 1 || h->user_version > kSchemaVersion))
+        throw unsupportedSchema(path, h->user_version);
+}
+
 } // namespace
 
 std::string_view statusName(TaskStatus s) {
@@ -243,6 +273,22 @@ std::unique_ptr<ProcessLock> ResultStore::lockForWriting(const std::filesystem::
     if (!exists && !path.parent_path().empty() &&
         !std::filesystem::is_directory(path.parent_path(), ec))
         throw Error(ErrorCode::Storage, path.string() + ": the directory does not exist");
+    if (exists) refuseByHeader(path);
+    // A writer needs its directory (the lock, -wal and -shm go beside the file a link names) and
+    // the file itself: said so here, or SQLite's read-only probe below fails on the -shm it
+    // cannot create and calls it trouble reading.
+    const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
+    const std::filesystem::path file = ec ? path : real;
+    const std::filesystem::path dir =
+        file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        throw Error(ErrorCode::Storage, path.string() + ": cannot write in its directory " +
+                                            dir.string() + " (" + std::strerror(errno) +
+                                            "): the database, its lock and its -wal are "
+                                            "written there");
+    if (exists && ::access(file.c_str(), W_OK) != 0)
+        throw Error(ErrorCode::Storage,
+                    path.string() + ": cannot write the database (" + std::strerror(errno) + ")");
     if (exists && std::filesystem::file_size(path, ec) > 0) {
         // Refuse a foreign file before anything is created beside it (the lock file).
         ResultStore probe;
@@ -280,35 +326,41 @@ ResultStore ResultStore::openForReading(const std::filesystem::path& path) {
         throw Error(ErrorCode::Storage, path.string() + (std::filesystem::is_directory(path, ec)
                                                              ? ": a directory, not a database"
                                                              : ": no such database"));
-    store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
-    try {
-        store.checkSchema(false);
-    } catch (const Error& e) {
-        // A WAL database needs a -shm file beside it even to be read; in a directory this
-        // process cannot write (a shared read-only results directory), SQLite cannot make one.
-        // Then the file alone is read, as immutable (no locks, no WAL), but only when nothing
-        // beside it says a writer is at work or left results not yet in the file: no -wal (even
-        // empty: an open writer that has not written yet) and no -journal. SQLite keeps those
-        // beside the file a link points to, so the checks look there.
-        const int primary = e.detail() & 0xff;
-        const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
-        const std::filesystem::path file = ec ? path : real;
-        const std::filesystem::path dir =
-            file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-        if ((primary != SQLITE_READONLY && primary != SQLITE_CANTOPEN) ||
-            access(dir.c_str(), W_OK) == 0)
-            throw;
-        for (const char* suffix : {"-wal", "-journal"}) {
-            const std::filesystem::path side = file.string() + suffix;
-            if (std::filesystem::exists(std::filesystem::symlink_status(side, ec)))
-                throw Error(ErrorCode::Storage,
-                            path.string() + ": cannot be read in a directory this process " +
-                                "cannot write while " + side.string() +
-                                " beside it may hold results not yet in the file, or a writer " +
-                                "is at work; copy both to a writable directory");
-        }
+    refuseByHeader(path);
+    // SQLite keeps a WAL database's -wal and -shm beside the file a link points to, and a
+    // read-only connection leaves them there: where this process cannot write the file or its
+    // directory (a shared results directory, another user's database) they would be its own, or
+    // could not be made at all. There the file alone is read, as immutable (no locks, no WAL), but
+    // only when nothing beside it says a writer is at work or left results not yet in the file:
+    // no -wal (even empty: an open writer that has not written yet) and no -journal.
+    const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
+    const std::filesystem::path file = ec ? path : real;
+    const std::filesystem::path dir =
+        file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    const bool dir_writable = access(dir.c_str(), W_OK | X_OK) == 0;
+    const bool writable = dir_writable && access(file.c_str(), W_OK) == 0;
+    std::filesystem::path side;
+    for (const char* suffix : {"-wal", "-journal"})
+        if (side.empty() &&
+            std::filesystem::exists(std::filesystem::symlink_status(file.string() + suffix, ec)))
+            side = file.string() + suffix;
+    if (!writable && side.empty()) {
         store.m_db = std::make_unique<sql::Database>(file, sql::Database::Mode::Immutable);
         store.checkSchema(false);
+    } else {
+        store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
+        try {
+            store.checkSchema(false);
+        } catch (const Error& e) {
+            // Without the directory SQLite cannot make the -shm that reading the -wal needs.
+            const int primary = e.detail() & 0xff;
+            if ((primary != SQLITE_READONLY && primary != SQLITE_CANTOPEN) || dir_writable) throw;
+            throw Error(ErrorCode::Storage,
+                        path.string() + ": cannot be read in a directory this process " +
+                            "cannot write while " + side.string() +
+                            " beside it may hold results not yet in the file, or a writer " +
+                            "is at work; copy both to a writable directory");
+        }
     }
     if (store.m_schema_version == 1) store.m_db->exec(kReadV1Sql);
     store.m_db->exec("PRAGMA query_only = ON;");
@@ -350,16 +402,8 @@ void ResultStore::checkSchema(bool may_create) {
         m_schema_version = kSchemaVersion;
         return;
     }
-    if (app != kApplicationId)
-        throw Error(ErrorCode::Storage, m_path.string() +
-                                            ": not a jamsweep database (SQLite application_id " +
-                                            std::to_string(app) + ")");
-    if (version < 1 || version > kSchemaVersion)
-        throw Error(ErrorCode::Storage, m_path.string() + ": schema version " +
-                                            std::to_string(version) +
-                                            " is not supported (this jamsweep reads versions 1 "
-                                            "to " +
-                                            std::to_string(kSchemaVersion) + ")");
+    if (app != kApplicationId) throw notAJamsweepDatabase(m_path, app);
+    if (version < 1 || version > kSchemaVersion) throw unsupportedSchema(m_path, version);
     m_schema_version = version;
     if (version < kSchemaVersion && may_create) {
         // In place, in one transaction: a failure leaves the old database as it was.

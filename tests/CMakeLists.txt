@@ -49,6 +49,7 @@ gtest_discover_tests(store_runfile_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(store_tests store/ResultStoreTest.cpp store/ProcessRecordTest.cpp
     store/TaskQueriesTest.cpp
+    store/DatabaseHeaderTest.cpp
     store/RunsDirectoryTest.cpp)
 target_link_libraries(store_tests PRIVATE jamsweep_store GTest::gtest_main SQLite::SQLite3)
 target_compile_definitions(store_tests PRIVATE

@@ -1,6 +1,7 @@
 // run, status and query as a user meets them: refusals that write nothing, and query's formats.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -193,6 +194,54 @@ TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
     std::ifstream in(d / "precious.txt");
     std::string content((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(content, "my thesis\n");
+}
+
+// A database this user may not write, or in a directory they may not write, is named as such: it
+// was "cannot read the database (… attempt to write a readonly database)" from SQLite's probe,
+// which cannot make its -shm there. Reading it still works. Root writes anywhere, so as root the
+// commands run as nobody.
+TEST(RunCommand, ADatabaseItCannotWriteIsSaidSoNotCalledUnreadable) {
+    const fs::path d = freshDir("cannot-write");
+    fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
+    std::ofstream(d / "c.toml") << kSmall;
+    const std::string as_user =
+        ::geteuid() == 0 ? "runuser -u nobody -- " + jamsweep::test::jamsweepBinary() + " "
+                         : jamsweep::test::jamsweepBinary() + " ";
+    const std::string before = jamsweep::test::slurp(d / "c.sqlite");
+    auto entries = [&d] {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(d))
+            names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    };
+    const auto listed = entries();
+
+    fs::permissions(d, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                           fs::perms::others_read | fs::perms::others_exec);
+    if (::geteuid() != 0) fs::permissions(d, fs::perms::owner_write, fs::perm_options::remove);
+    const std::string db = (d / "c.sqlite").string();
+    for (const std::string& args :
+         {"resume " + db, "run " + (d / "c.toml").string() + " --db " + db})
+        EXPECT_TRUE(isRefusal(jamsweep::test::runCommand(as_user + args), 4,
+                              "c.sqlite: cannot write in its directory " + d.string() +
+                                  " (Permission denied)"))
+            << args;
+    const Outcome read = jamsweep::test::runCommand(as_user + "query " + db);
+    EXPECT_EQ(read.exit_code, 0) << read.out;
+
+    // The directory writable by all, the file by its owner only.
+    fs::permissions(d, fs::perms::all);
+    fs::permissions(d / "c.sqlite", fs::perms::owner_read | fs::perms::owner_write |
+                                        fs::perms::group_read | fs::perms::others_read);
+    if (::geteuid() != 0)
+        fs::permissions(d / "c.sqlite", fs::perms::owner_write, fs::perm_options::remove);
+    EXPECT_TRUE(isRefusal(jamsweep::test::runCommand(as_user + "resume " + db), 4,
+                          "c.sqlite: cannot write the database (Permission denied)"));
+    fs::permissions(d, fs::perms::owner_all);
+    fs::permissions(d / "c.sqlite", fs::perms::owner_read | fs::perms::owner_write);
+    EXPECT_EQ(entries(), listed) << "nothing created beside it";
+    EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
 }
 
 // a.sqlite and a.db would share a.runs, and two campaigns could write one task's run file at once:

@@ -36,8 +36,9 @@ inline bool binaryHasMpi() {
 #endif
 }
 
-inline Outcome runJamsweep(const std::string& args) {
-    const std::string cmd = jamsweepBinary() + " " + args + " 2>&1";
+// Runs a shell command line, its stderr with its stdout.
+inline Outcome runCommand(const std::string& command) {
+    const std::string cmd = command + " 2>&1";
     Outcome o;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return o;
@@ -47,6 +48,10 @@ inline Outcome runJamsweep(const std::string& args) {
     const int status = pclose(p);
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return o;
+}
+
+inline Outcome runJamsweep(const std::string& args) {
+    return runCommand(jamsweepBinary() + " " + args);
 }
 
 // A new empty directory <tmp>/jamsweep-<prefix>-<name>-<pid>.

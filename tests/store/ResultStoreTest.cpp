@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "StoreTestFiles.hpp"
@@ -382,32 +384,57 @@ TEST(ResultStore, ANonDatabaseFileIsRefusedAndLeftUntouched) {
     EXPECT_EQ(readBytes(db), before);
 }
 
+// Refused, read or written, with nothing beside the file: SQLite's read-only connection to a WAL
+// file made a -wal and -shm and left them there (the file's header settles these before SQLite
+// opens it).
 TEST(ResultStore, AnotherApplicationsOrAFutureSchemaIsRefusedAndLeftUntouched) {
     const fs::path dir = test::freshStoreDir("schema");
-    const fs::path foreign = dir / "foreign.sqlite", future = dir / "future.sqlite";
+    const fs::path foreign = dir / "foreign.sqlite", future = dir / "future.sqlite",
+                   tagged = dir / "tagged.sqlite";
     {
         sql::Database d(foreign, sql::Database::Mode::ReadWriteCreate);
         d.exec("CREATE TABLE x(a); INSERT INTO x VALUES (1);");
     }
-    { ResultStore s = ResultStore::openForWriting(future); }
+    {
+        sql::Database d(tagged, sql::Database::Mode::ReadWriteCreate);
+        d.exec("PRAGMA journal_mode = WAL; PRAGMA application_id = 42; CREATE TABLE x(a);");
+    }
+    { ResultStore s = ResultStore::openForWriting(future); } // a WAL database
     {
         sql::Database d(future, sql::Database::Mode::ReadWrite);
         d.exec("PRAGMA user_version = 99");
     }
-    for (const fs::path& p : {foreign, future}) {
+    auto entries = [&dir] {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(dir))
+            names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    };
+    const std::vector<std::string> listed = entries();
+    for (const std::string& name : listed)
+        ASSERT_FALSE(name.ends_with("-wal") || name.ends_with("-shm")) << name;
+    const std::pair<fs::path, std::string> cases[] = {
+        {foreign, "not a jamsweep database (SQLite application_id 0)"},
+        {tagged, "not a jamsweep database (SQLite application_id 42)"},
+        {future, "schema version 99 is not supported (this jamsweep reads versions 1 to " +
+                     std::to_string(kSchemaVersion) + ")"}};
+    for (const auto& [p, words] : cases) {
         const std::string before = readBytes(p);
-        try {
-            ResultStore::openForWriting(p);
-            FAIL() << p;
-        } catch (const Error& e) {
-            EXPECT_EQ(e.code(), ErrorCode::Storage);
+        for (int mode = 0; mode < 2; ++mode) {
+            try {
+                if (mode == 0)
+                    ResultStore::openForWriting(p);
+                else
+                    ResultStore::openForReading(p);
+                ADD_FAILURE() << p << " opened";
+            } catch (const Error& e) {
+                EXPECT_EQ(e.code(), ErrorCode::Storage);
+                EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+            }
+            EXPECT_EQ(readBytes(p), before) << p;
+            EXPECT_EQ(entries(), listed) << p << (mode == 0 ? " written" : " read");
         }
-        EXPECT_EQ(readBytes(p), before) << p;
-    }
-    try {
-        ResultStore::openForWriting(future);
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("schema version 99"), std::string::npos) << e.what();
     }
 }
 
