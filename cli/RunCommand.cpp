@@ -132,6 +132,10 @@ std::vector<std::unique_ptr<DatabaseRun>> collectDatabases(const RunOptions& opt
             add(runFor(db), std::move(c), target);
             continue;
         }
+        // --db is the campaign files' database: another database beside it would be ignored.
+        if (!opt.db.empty() && samePathKey(target) != samePathKey(opt.db))
+            throwInvalid("db: give the database as the target or with --db, not both (" + target +
+                         " and " + opt.db + "; --db is the database of the campaign files given)");
         std::vector<Campaign> stored;
         {
             ResultStore store = ResultStore::openForReading(target);

@@ -377,9 +377,9 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
 }
 
 // The databases status reads and the campaign files it describes. --db is the database of the
-// campaign files given (as for query); databases named directly are read as well. A campaign file
-// whose database does not exist yet is not an error: it is described (its tasks and cost) after
-// the table, as an edited one is.
+// campaign files given (as for query), and not given with a database named directly. A campaign
+// file whose database does not exist yet is not an error: it is described (its tasks and cost)
+// after the table, as an edited one is.
 struct StatusTargets {
     std::vector<std::filesystem::path> databases;
     std::vector<std::pair<Campaign, std::filesystem::path>> files;
@@ -392,6 +392,10 @@ StatusTargets statusTargets(const std::vector<std::string>& targets, const std::
     std::set<std::filesystem::path> seen_files;
     for (const std::string& t : targets) {
         if (!isCampaignFile(t)) {
+            if (!db.empty() && std::filesystem::weakly_canonical(t, ec) !=
+                                   std::filesystem::weakly_canonical(db, ec))
+                throwInvalid("db: give the database as the target or with --db, not both (" + t +
+                             " and " + db + "; --db is the database of the campaign files given)");
             paths.push_back(resolveDatabase(t, ""));
             continue;
         }

@@ -584,11 +584,17 @@ TEST(StatusCommand, ACampaignFileNotRunOrEditedSaysWhatRunWouldDo) {
     EXPECT_NE(elsewhere.out.find("--db " + (d / "new.sqlite").string() + "` starts it"),
               std::string::npos)
         << elsewhere.out;
-    // A missing --db beside a database named directly is refused, not dropped.
-    const Outcome typo =
-        sh("status " + (d / "small.sqlite").string() + " --db " + (d / "typo.sqlite").string());
-    EXPECT_EQ(typo.exit_code, 4) << typo.out;
-    EXPECT_NE(typo.out.find("typo.sqlite: no such database"), std::string::npos) << typo.out;
+    // --db beside another database named directly is refused, not dropped nor read as a second
+    // database (--db is the campaign files'); the same database both ways is read once.
+    const std::string small_db = (d / "small.sqlite").string();
+    for (const char* command : {"status ", "resume "})
+        EXPECT_TRUE(isRefusal(
+            sh(std::string(command) + small_db + " --db " + (d / "typo.sqlite").string()), 2,
+            "db: give the database as the target or with --db, not both (" + small_db + " and " +
+                (d / "typo.sqlite").string()))
+            << command;
+    const Outcome both_ways = sh("status " + small_db + " --db " + small_db);
+    EXPECT_EQ(both_ways.exit_code, 0) << both_ways.out;
     EXPECT_FALSE(fs::exists(d / "new.sqlite"));
     EXPECT_FALSE(fs::exists(d / "typo.sqlite"));
 }
