@@ -234,11 +234,13 @@ PreparedRun prepareRun(std::vector<std::unique_ptr<DatabaseRun>>& dbs, const Run
             if (added[c] < prepared.open.size())
                 notes += ", the others shared with a campaign above";
             std::printf(
-                "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu resumed "
-                "from an interrupted process, %zu retried)%s; database %s\n",
+                "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu continue "
+                "from a checkpoint, %zu left running by a killed process, %zu retried)%s; "
+                "database %s\n",
                 campaign->name.c_str(), prepared.total, prepared.done, failed,
-                prepared.open.size() + retried_elsewhere, prepared.interrupted_reset,
-                prepared.retried + retried_elsewhere, notes.c_str(), d->path.c_str());
+                prepared.open.size() + retried_elsewhere, prepared.checkpointed,
+                prepared.interrupted_reset, prepared.retried + retried_elsewhere, notes.c_str(),
+                d->path.c_str());
             if (prepared.unlinked > 0)
                 std::printf(
                     "campaign %s: %zu tasks of an earlier version of the file are no longer in "

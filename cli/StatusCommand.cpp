@@ -25,6 +25,7 @@
 #include "store/UtcTime.hpp"
 #include "sweep/Campaign.hpp"
 #include "sweep/CampaignRun.hpp"
+#include "sweep/CheckpointHeld.hpp"
 #include "sweep/Progress.hpp"
 
 namespace jamsweep::cli {
@@ -195,20 +196,8 @@ OpenWork openWork(ResultStore& store, const StoredCampaign& c) {
     OpenWork w;
     for (const TaskRow& t : store.campaignTasks(c.id)) {
         if (t.status != TaskStatus::Pending && t.status != TaskStatus::Running) continue;
-        double held = 0.0;
-        const std::filesystem::path path = store.runsDirectory() / t.spec.run_file;
-        std::error_code ec;
-        if (std::filesystem::is_regular_file(path, ec)) {
-            try {
-                const RunFileProgress p = RunFile::readProgress(path);
-                if (p.task_key == t.spec.key && p.checkpoint_step && *p.checkpoint_step > 0) {
-                    w.checkpointed.push_back(t.id);
-                    held = std::min(t.spec.cost, static_cast<double>(t.spec.config.n) *
-                                                     static_cast<double>(*p.checkpoint_step));
-                }
-            } catch (const Error&) {
-            }
-        }
+        const double held = checkpointHeld(store.runsDirectory(), t);
+        if (held > 0.0) w.checkpointed.push_back(t.id);
         w.checkpointed_steps += held;
         w.largest_left = std::max(w.largest_left, t.spec.cost - held);
     }

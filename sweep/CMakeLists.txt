@@ -1,6 +1,7 @@
 add_library(jamsweep_sweep
     Campaign.cpp
     CampaignRun.cpp
+    CheckpointHeld.cpp
     CorrelationFill.cpp
     CorrelationRerun.cpp
     FarmMessage.cpp

@@ -1,5 +1,6 @@
 #include "sweep/CampaignRun.hpp"
 
+#include "sweep/CheckpointHeld.hpp"
 #include "sweep/TaskIdentity.hpp"
 
 namespace jamsweep {
@@ -51,8 +52,10 @@ PreparedCampaign prepareCampaign(ResultStore& store, const Campaign& campaign) {
         else if (row.status == TaskStatus::Failed) {
             ++p.failed;
             p.failed_ids.push_back(row.id);
-        } else
+        } else {
+            if (checkpointHeld(store.runsDirectory(), row) > 0.0) ++p.checkpointed;
             p.open.push_back(std::move(row));
+        }
     }
     return p;
 }

@@ -20,7 +20,8 @@ struct PreparedCampaign {
     std::int64_t campaign_id = 0;
     std::vector<TaskRow> open; // pending after the resets, to run now
     std::size_t total = 0, done = 0, failed = 0, interrupted_reset = 0, retried = 0;
-    std::size_t unlinked = 0; // tasks of an earlier version of the file that it no longer has
+    std::size_t checkpointed = 0; // open tasks whose run file's checkpoint they continue from
+    std::size_t unlinked = 0;     // tasks of an earlier version of the file that it no longer has
     // The tasks counted in failed. Another campaign of the database with a larger max_attempts
     // may still retry one of them in the same run.
     std::vector<std::int64_t> failed_ids;

@@ -1629,8 +1629,9 @@ TEST(RunCommand, AFailedTaskAnotherCampaignRetriesIsNotAFailureOfTheRun) {
     // With b (3 attempts) it is retried, succeeds, and the run exits 0.
     const Outcome both = sh("run " + a + " " + b + " --db " + db + " --threads 1");
     EXPECT_EQ(both.exit_code, 0) << both.out;
-    EXPECT_NE(both.out.find("campaign a: 1 tasks, 0 done, 0 failed for good, 1 to run (0 resumed "
-                            "from an interrupted process, 1 retried), 1 of its failed tasks "
+    EXPECT_NE(both.out.find("campaign a: 1 tasks, 0 done, 0 failed for good, 1 to run (0 continue "
+                            "from a checkpoint, 0 left running by a killed process, 1 retried), "
+                            "1 of its failed tasks "
                             "retried under another campaign's max_attempts"),
               std::string::npos)
         << both.out;

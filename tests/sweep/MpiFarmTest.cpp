@@ -263,7 +263,8 @@ TEST(MpiFarm, WorkerKilledMidTaskThenRerunGivesIdenticalResults) {
     // The killed worker's task was left running, and the rerun took it back (from its last
     // checkpoint if it had written one: the kill may come during the task's preparation).
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(rerun, m, std::regex("\\(([0-9]+) resumed from an interrupted")))
+    ASSERT_TRUE(
+        std::regex_search(rerun, m, std::regex("([0-9]+) left running by a killed process")))
         << rerun;
     EXPECT_GE(std::stoi(m[1]), 1) << rerun;
     EXPECT_EQ(count(db, "status != 'done'"), 0);

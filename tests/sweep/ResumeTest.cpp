@@ -165,6 +165,16 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
                                       dir / "log.txt");
     ASSERT_EQ(waitExit(again), 0) << slurp(dir / "log.txt");
     const std::string rerun = slurp(dir / "log.txt").substr(log.size());
+    // Its summary counts the tasks it continues (it said "0 resumed from an interrupted process":
+    // only the tasks a killed process left running counted).
+    const std::regex saved_line("saved  .*: checkpointed");
+    const auto saved = static_cast<std::size_t>(
+        std::distance(std::sregex_iterator(log.begin(), log.end(), saved_line), {}));
+    EXPECT_NE(rerun.find("to run (" + std::to_string(saved) +
+                         " continue from a checkpoint, 0 left running by a killed process"),
+              std::string::npos)
+        << saved << " saved\n"
+        << rerun;
     const std::size_t first_done = rerun.find("Z done ");
     ASSERT_NE(first_done, std::string::npos) << rerun;
     const std::string first_line =
