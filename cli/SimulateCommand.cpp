@@ -86,7 +86,8 @@ void printJson(const SimulationConfig& c, const SimulationResult& r) {
     j.add("n1", r[kN1].mean).add("n1_err", r[kN1].error);
     j.add("n2", r[kN2].mean).add("n2_err", r[kN2].error);
     j.add("dissipation", r[kDissipation].mean).add("dissipation_err", r[kDissipation].error);
-    j.add("elastic_energy", r[kElasticEnergy].mean);
+    j.add("elastic_energy", r[kElasticEnergy].mean)
+        .add("elastic_energy_err", r[kElasticEnergy].error);
     j.add("sigma_neff", r[kSigma].effective_samples).add("pi_neff", r[kPi].effective_samples);
     j.add("sigma_pi_corr", r.sigma_pi_correlation);
     bool converged = true;

@@ -19,8 +19,12 @@ TEST(SimulateCommand, JsonHasTheDocumentedKeysAndFullPrecision) {
     const Outcome o = runJamsweep("simulate --nu 0.62 --gamma 0.05 --n 256 --prod-strain 2 --json");
     ASSERT_EQ(o.exit_code, 0) << o.out;
     EXPECT_EQ(lineCount(o.out), 1);
-    for (const char* key : {"sigma", "sigma_err", "pi", "pi_err", "temperature", "temperature_err",
-                            "coordination", "strain", "steps", "wall_s", "particle_steps_per_s"}) {
+    // Every observable with its error (elastic_energy had none), as the text output gives them.
+    for (const std::string observable : {"sigma", "pi", "temperature", "coordination", "pressure",
+                                         "n1", "n2", "dissipation", "elastic_energy"})
+        for (const std::string& key : {observable, observable + "_err"})
+            EXPECT_NE(o.out.find("\"" + key + "\": "), std::string::npos) << key << ": " << o.out;
+    for (const char* key : {"sigma_pi_corr", "strain", "steps", "wall_s", "particle_steps_per_s"}) {
         std::string quoted = "\"";
         quoted += key;
         quoted += "\": ";
