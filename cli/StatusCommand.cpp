@@ -324,8 +324,8 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
         std::set<std::string> have;
         for (const TaskRow& row : store.campaignTasks(stored.id))
             have.insert(row.spec.key);
-        // A task new to this campaign that another campaign of the database finished is only
-        // linked by the run: it costs nothing.
+        // A task new to this campaign that the database holds done (another campaign's, or one
+        // an earlier edit of this one dropped) is only linked by the run: it costs nothing.
         const std::set<std::string> done = doneTaskKeys(store);
         std::size_t added = 0, linked = 0;
         double to_run = 0.0;
@@ -352,10 +352,12 @@ void printFileChanges(const Campaign& c, const std::filesystem::path& db) {
                         "the campaign (their results kept)\n",
                         c.path.c_str(), c.name.c_str(), added, added == 1 ? "" : "s",
                         particleSteps(to_run).c_str(),
-                        linked == 0 ? ""
-                                    : ("; " + std::to_string(linked) +
-                                       " of them done already under another campaign")
-                                          .c_str(),
+                        linked == 0
+                            ? ""
+                            : ("; " + std::to_string(linked) +
+                               " of them done already in the database, which the run only links: " +
+                               "another campaign's, or dropped by an earlier edit")
+                                  .c_str(),
                         dropped);
         return;
     }

@@ -573,10 +573,22 @@ TEST(StatusCommand, ACampaignFileNotRunOrEditedSaysWhatRunWouldDo) {
     std::ofstream(d / "other.toml") << other;
     const Outcome linked =
         sh("status " + (d / "other.toml").string() + " --db " + (d / "small.sqlite").string());
-    EXPECT_NE(linked.out.find("adds 2 tasks (0 particle-steps, not counted above; 2 of them done "
-                              "already under another campaign) and drops 0"),
-              std::string::npos)
-        << linked.out;
+    const std::string linked_note =
+        "adds 2 tasks (0 particle-steps, not counted above; 2 of them "
+        "done already in the database, which the run only links: "
+        "another campaign's, or dropped by an earlier edit) and drops 0";
+    EXPECT_NE(linked.out.find(linked_note), std::string::npos) << linked.out;
+    // Tasks an earlier edit dropped are in no campaign, and done: the same (it said "under
+    // another campaign" of a database with one campaign).
+    const std::string alone_db = (d / "alone.sqlite").string();
+    ASSERT_EQ(sh("run " + (d / "other.toml").string() + " --db " + alone_db).exit_code, 0);
+    other.replace(other.find("nu = [0.60, 0.64]"), 17, "nu = [0.64]");
+    std::ofstream(d / "other.toml") << other;
+    ASSERT_EQ(sh("run " + (d / "other.toml").string() + " --db " + alone_db).exit_code, 0);
+    other.replace(other.find("nu = [0.64]"), 11, "nu = [0.60, 0.64]");
+    std::ofstream(d / "other.toml") << other;
+    const Outcome dropped = sh("status " + (d / "other.toml").string() + " --db " + alone_db);
+    EXPECT_NE(dropped.out.find(linked_note), std::string::npos) << dropped.out;
     // A campaign file never run into a --db that does not exist: the run it suggests names it.
     const Outcome elsewhere =
         sh("status " + (d / "other.toml").string() + " --db " + (d / "new.sqlite").string());
