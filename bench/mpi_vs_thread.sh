@@ -35,14 +35,14 @@ timed() { # label, log, command...
   "$@" > "$log" 2>&1 || { cat "$log" >&2; exit 1; }
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" -v l="$label" 'BEGIN{printf "%-34s %7.1f s wall (command)\n", l, b - a}'
-  tr '\r' '\n' < "$log" | grep '^sweep efficiency' | sed 's/^/  /'
+  tr '\r' '\n' < "$log" | grep 'sweep efficiency' | sed 's/^.*sweep efficiency/  sweep efficiency/'
 }
 echo "== 18 tasks, N = 500, production strain $strain, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 timed "1 thread, no MPI" "$dir/one.log" "$jamsweep" run "$dir/c.toml" --threads 1 --db "$dir/one.sqlite"
 timed "mpirun -n 3: coordinator + 2 x 1" "$dir/mpi.log" \
   mpirun --oversubscribe -n 3 "$jamsweep" run "$dir/c.toml" --mpi --threads 1 --db "$dir/mpi.sqlite"
 for f in one mpi; do
-  tr '\r' '\n' < "$dir/$f.log" | grep '^sweep efficiency' | sed -E 's/.*x ([0-9.]+) s wall.*/\1/' > "$dir/$f.wall"
+  tr '\r' '\n' < "$dir/$f.log" | grep 'sweep efficiency' | sed -E 's/.*x ([0-9.]+) s wall.*/\1/' > "$dir/$f.wall"
 done
 awk -v a="$(cat "$dir/one.wall")" -v b="$(cat "$dir/mpi.wall")" \
   'BEGIN{printf "speed-up (sweep wall, 1 thread / MPI) %.2f\n", a / b}'

@@ -16,6 +16,7 @@
 
 #include "cli/DatabaseArgument.hpp"
 #include "cli/LauncherRank.hpp"
+#include "cli/LogLine.hpp"
 #include "cli/MachineDescription.hpp"
 #include "cli/NumberValidators.hpp"
 #include "cli/ShellWord.hpp"
@@ -233,7 +234,8 @@ PreparedRun prepareRun(std::vector<std::unique_ptr<DatabaseRun>>& dbs, const Run
                          " of its failed tasks retried under another campaign's max_attempts";
             if (added[c] < prepared.open.size())
                 notes += ", the others shared with a campaign above";
-            std::printf(
+            logLine(
+                stdout,
                 "campaign %s: %zu tasks, %zu done, %zu failed for good, %zu to run (%zu continue "
                 "from a checkpoint, %zu left running by a killed process, %zu retried)%s; "
                 "database %s\n",
@@ -242,10 +244,10 @@ PreparedRun prepareRun(std::vector<std::unique_ptr<DatabaseRun>>& dbs, const Run
                 prepared.interrupted_reset, prepared.retried + retried_elsewhere, notes.c_str(),
                 d->path.c_str());
             if (prepared.unlinked > 0)
-                std::printf(
-                    "campaign %s: %zu tasks of an earlier version of the file are no longer in "
-                    "it (their results stay in the database, outside this campaign)\n",
-                    campaign->name.c_str(), prepared.unlinked);
+                logLine(stdout,
+                        "campaign %s: %zu tasks of an earlier version of the file are no longer in "
+                        "it (their results stay in the database, outside this campaign)\n",
+                        campaign->name.c_str(), prepared.unlinked);
             if (failed > 0) exit_code = 3;
         }
         open_dbs += d->open.empty() ? 0 : 1;
@@ -261,8 +263,8 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     if (open_dbs == 0) {
         // Nothing to run, and exit 3: say why, so the code is not a puzzle.
         if (exit_code == 3)
-            std::printf("nothing to run: the tasks left have failed for good (their errors: "
-                        "jamsweep status); --max-attempts N retries them\n");
+            logLine(stdout, "nothing to run: the tasks left have failed for good (their errors: "
+                            "jamsweep status); --max-attempts N retries them\n");
         return exit_code;
     }
 
@@ -312,19 +314,18 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
                 if (d->process) d->process->setThreads(slots);
         };
     const SweepReport r = sweep(std::move(sources), so);
-    std::printf("sweep efficiency %.3f (busy %.1f core-s / (%d %s x %.1f s wall))\n",
-                r.efficiency(), r.busy_s, r.threads, opt.mpi ? "worker threads" : "threads",
-                r.wall_s);
+    logLine(stdout, "sweep efficiency %.3f (busy %.1f core-s / (%d %s x %.1f s wall))\n",
+            r.efficiency(), r.busy_s, r.threads, opt.mpi ? "worker threads" : "threads", r.wall_s);
     // Busy is wall time; what the threads got of the cores shows when they are shared.
     if (r.busy_s > 0.0)
-        std::printf("CPU share %.3f (the task threads got %.1f CPU-s of %.1f busy s)\n",
-                    r.cpuShare(), r.cpu_s, r.busy_s);
+        logLine(stdout, "CPU share %.3f (the task threads got %.1f CPU-s of %.1f busy s)\n",
+                r.cpuShare(), r.cpu_s, r.busy_s);
     if (r.failed > 0) {
         std::string paths;
         for (auto& d : dbs)
             if (d->process) paths += " " + shellWord(d->path.string());
-        std::printf("%d tasks failed; their errors are in the database (jamsweep status%s)\n",
-                    r.failed, paths.c_str());
+        logLine(stdout, "%d tasks failed; their errors are in the database (jamsweep status%s)\n",
+                r.failed, paths.c_str());
         exit_code = 3;
     }
     // A job that lost workers ends with their tasks left open and a non-zero exit: failed.
@@ -334,9 +335,9 @@ int runTargets(const RunOptions& opt, bool resume, const SweepFunction& sweep) {
     for (auto& d : dbs)
         if (d->process) d->process->finish(outcome);
     if (stop.load()) {
-        std::printf("interrupted: %d running tasks checkpointed. Resume with:\n  %s\n%s",
-                    r.interrupted, resumeHint(opt).c_str(),
-                    opt.mpi ? "or the same mpirun/srun command (or sbatch script) again\n" : "");
+        logLine(stdout, "interrupted: %d running task%s checkpointed. Resume with: %s%s\n",
+                r.interrupted, r.interrupted == 1 ? "" : "s", resumeHint(opt).c_str(),
+                opt.mpi ? " (or the same mpirun/srun command, or sbatch script, again)" : "");
         return 128 + (stopSignal() ? stopSignal() : 2);
     }
     return exit_code;
@@ -391,9 +392,10 @@ int runUnderMpi(const RunOptions& opt, bool resume) {
         // A worker that stopped answering may never reach MPI_Finalize; everything is recorded,
         // so end the job rather than wait for it.
         const std::size_t lost = farm.lostWorkers().size();
-        std::printf("%zu worker%s stopped answering; %s tasks are pending. Rerun the same "
-                    "command to finish them.\n",
-                    lost, lost == 1 ? "" : "s", lost == 1 ? "its" : "their");
+        logLine(stdout,
+                "%zu worker%s stopped answering; %s tasks are pending. Rerun the same command "
+                "to finish them.\n",
+                lost, lost == 1 ? "" : "s", lost == 1 ? "its" : "their");
         std::fflush(stdout);
         session.abortJob(code != 0 ? code : 3);
     }

@@ -19,7 +19,7 @@ target_link_libraries(engine_tests PRIVATE jamsweep_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests cli/SimulateCommandTest.cpp cli/CampaignCommandsTest.cpp
-    cli/SlurmCommandTest.cpp)
+    cli/SlurmCommandTest.cpp cli/SignalSafeUtcTest.cpp)
 target_link_libraries(cli_tests PRIVATE jamsweep_sweep GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE JAMSWEEP_BINARY="$<TARGET_FILE:jamsweep>")
 if(JAMSWEEP_HAVE_MPI)

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -154,9 +155,18 @@ TEST(Resume, SigtermCheckpointsAndSaysHowToResume) {
     ASSERT_TRUE(reached) << log;
     EXPECT_EQ(code, 128 + SIGTERM) << log;
     EXPECT_NE(log.find("jamsweep resume"), std::string::npos) << log;
+    // In a log every line carries its time: the summaries and the stop message too.
+    {
+        std::istringstream lines(log);
+        const std::regex stamped(
+            "^20[0-9]{2}-[01][0-9]-[0-3][0-9]T[0-2][0-9]:[0-5][0-9]:[0-6][0-9]Z .+");
+        for (std::string line; std::getline(lines, line);)
+            EXPECT_TRUE(std::regex_match(line, stamped)) << "[" << line << "]\n" << log;
+    }
     // The running tasks were checkpointed at the stop, not left to finish.
     EXPECT_TRUE(std::regex_search(log, std::regex("saved  .*: checkpointed"))) << log;
-    EXPECT_TRUE(std::regex_search(log, std::regex("interrupted: [1-9][0-9]* running tasks")))
+    EXPECT_TRUE(
+        std::regex_search(log, std::regex("interrupted: [1-9][0-9]* running tasks? checkpointed")))
         << log;
     // The first run went longest first, so the checkpointed tasks are the costly ones; resumed
     // shortest first on one thread, they must still come before every new task.
