@@ -742,7 +742,8 @@ std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law,
     // must have finished under a process of that machine and of no other (an MPI run's row names
     // rank 0's machine, not the workers': it counts as another), and have run whole in its last
     // segment: its CPU time, which a run continued from a checkpoint carries over from earlier
-    // segments (perhaps on another machine), fits in that segment's wall time.
+    // segments (perhaps on another machine), fits in that segment's wall time (one thread's CPU
+    // time cannot exceed it; 2 s for the whole-second timestamps, 1% for the clocks).
     auto within = [](const std::string& p) {
         return "julianday(t.finished_at) BETWEEN julianday(" + p + ".started_at) AND julianday(" +
                "coalesce(" + p + ".ended_at, " + p + ".last_seen_at)) + 2.0 / 1440";
@@ -757,7 +758,7 @@ std::vector<FinishedTaskTime> ResultStore::recentFinishedTaskTimes(int per_law,
                   "q.command LIKE '%--mpi%') AND " +
                   within("q") +
                   ") AND t.started_at IS NOT NULL AND t.cpu_s <= (julianday(t.finished_at) - "
-                  "julianday(t.started_at)) * 86400 + 60";
+                  "julianday(t.started_at)) * 86400 * 1.01 + 2";
     auto st = m_db->prepare(
         "SELECT law, cost, cpu_s, finished_at FROM (SELECT t.law, t.cost, t.cpu_s, "
         "t.finished_at, row_number() OVER (PARTITION BY t.law ORDER BY t.finished_at DESC, t.id "

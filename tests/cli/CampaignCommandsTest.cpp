@@ -744,7 +744,8 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
     // a minute after its last heartbeat. Not this machine's: a third, faster still, finished 10
     // minutes after it; a fourth under a process of another machine; a fifth that finished under
     // this machine's process but was continued from a checkpoint (its CPU time, carried over,
-    // exceeds its last segment). Two are enough: the ETA of task 1 is now 1 hour.
+    // exceeds its last segment), and a sixth the same over a minute. Two are enough: the ETA of
+    // task 1 is now 1 hour.
     {
         jamsweep::ResultStore store = jamsweep::ResultStore::openForWriting(d / "c.sqlite");
         jamsweep::sql::Database& sq = store.database();
@@ -764,7 +765,10 @@ TEST(StatusCommand, TheEtaIsAtTheCpuTimeRateOfTheLatestTasksOfTheLaw) {
                 "UPDATE tasks SET started_at = '2026-08-01T11:59:00Z', finished_at = "
                 "'2026-08-01T12:00:00Z', cpu_s = 1 WHERE key LIKE '%;copy=4';"
                 "UPDATE tasks SET started_at = '2026-07-01T11:30:00Z', finished_at = "
-                "'2026-07-01T11:40:00Z', cpu_s = 1200 WHERE key LIKE '%;copy=5';");
+                "'2026-07-01T11:40:00Z', cpu_s = 1200 WHERE key LIKE '%;copy=5';"
+                // Continued too, a short last segment: 100 CPU-s in 60 s (a 60 s slack took it).
+                "UPDATE tasks SET started_at = '2026-07-01T11:49:00Z', finished_at = "
+                "'2026-07-01T11:50:00Z', cpu_s = 100 WHERE key LIKE '%;copy=8';");
         ASSERT_EQ(sq.queryInt("SELECT count(*) FROM processes WHERE pid = 1"), 1);
     }
     const Outcome here = sh("status " + db + " --threads 1");
