@@ -137,6 +137,10 @@ std::vector<std::unique_ptr<DatabaseRun>> collectDatabases(const RunOptions& opt
         if (!opt.db.empty() && samePathKey(target) != samePathKey(opt.db))
             throwInvalid("db: give the database as the target or with --db, not both (" + target +
                          " and " + opt.db + "; --db is the database of the campaign files given)");
+        // Before it is read: a read-only connection would leave a -wal and -shm of this
+        // process's own beside a database it may not write.
+        std::error_code ec;
+        if (std::filesystem::exists(target, ec)) ResultStore::refuseUnwritable(target);
         std::vector<Campaign> stored;
         {
             ResultStore store = ResultStore::openForReading(target);

@@ -225,6 +225,26 @@ Error unsupportedSchema(const std::filesystem::path& path, std::int64_t version)
                                          std::to_string(kSchemaVersion) + ")");
 }
 
+// The file a database path names: links followed, a dangling one's too (SQLite creates the
+// database, and its -wal and -shm, beside the target), then canonical as far as it exists. The
+// lock and the checks of what can be written go by it.
+std::filesystem::path databaseFile(const std::filesystem::path& path) {
+    std::error_code ec;
+    std::filesystem::path p = path;
+    for (int hops = 0;
+         hops < 40 && std::filesystem::is_symlink(std::filesystem::symlink_status(p, ec)); ++hops) {
+        const std::filesystem::path target = std::filesystem::read_symlink(p, ec);
+        if (ec) break;
+        p = target.is_absolute() ? target : p.parent_path() / target;
+    }
+    const std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+    return ec ? p : c;
+}
+
+std::filesystem::path directoryOf(const std::filesystem::path& file) {
+    return file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+}
+
 // What the file's own header settles, before SQLite opens it (and makes a -wal and -shm beside a
 // WAL file): another format, another program's database, a newer schema. The main file's header
 // may lag its -wal, so a version it gives that this build reads is checked again once opened.
@@ -274,21 +294,7 @@ std::unique_ptr<ProcessLock> ResultStore::lockForWriting(const std::filesystem::
         !std::filesystem::is_directory(path.parent_path(), ec))
         throw Error(ErrorCode::Storage, path.string() + ": the directory does not exist");
     if (exists) refuseByHeader(path);
-    // A writer needs its directory (the lock, -wal and -shm go beside the file a link names) and
-    // the file itself: said so here, or SQLite's read-only probe below fails on the -shm it
-    // cannot create and calls it trouble reading.
-    const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
-    const std::filesystem::path file = ec ? path : real;
-    const std::filesystem::path dir =
-        file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-    if (::access(dir.c_str(), W_OK | X_OK) != 0)
-        throw Error(ErrorCode::Storage, path.string() + ": cannot write in its directory " +
-                                            dir.string() + " (" + std::strerror(errno) +
-                                            "): the database, its lock and its -wal are "
-                                            "written there");
-    if (exists && ::access(file.c_str(), W_OK) != 0)
-        throw Error(ErrorCode::Storage,
-                    path.string() + ": cannot write the database (" + std::strerror(errno) + ")");
+    refuseUnwritable(path);
     if (exists && std::filesystem::file_size(path, ec) > 0) {
         // Refuse a foreign file before anything is created beside it (the lock file).
         ResultStore probe;
@@ -296,8 +302,33 @@ std::unique_ptr<ProcessLock> ResultStore::lockForWriting(const std::filesystem::
         probe.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
         probe.checkSchema(false);
     }
-    // One lock per file, whatever path or link names it.
-    return std::make_unique<ProcessLock>(std::filesystem::weakly_canonical(path, ec));
+    // One lock per file, whatever path or link names it (a dangling link: its target's).
+    return std::make_unique<ProcessLock>(databaseFile(path));
+}
+
+void ResultStore::refuseUnwritable(const std::filesystem::path& path) {
+    // Said here, or SQLite fails on the -shm it cannot create and calls it trouble reading, or
+    // "attempt to write a readonly database".
+    const std::filesystem::path file = databaseFile(path);
+    const std::filesystem::path dir = directoryOf(file);
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        throw Error(ErrorCode::Storage, path.string() + ": cannot write in its directory " +
+                                            dir.string() + " (" + std::strerror(errno) +
+                                            "): the database, its lock and its -wal are "
+                                            "written there");
+    std::error_code ec;
+    if (std::filesystem::exists(file, ec) && ::access(file.c_str(), W_OK) != 0)
+        throw Error(ErrorCode::Storage,
+                    path.string() + ": cannot write the database (" + std::strerror(errno) + ")");
+    for (const char* suffix : {"-wal", "-shm"}) {
+        const std::filesystem::path side = file.string() + suffix;
+        if (std::filesystem::exists(side, ec) && ::access(side.c_str(), W_OK) != 0)
+            throw Error(ErrorCode::Storage,
+                        path.string() + ": cannot write " + side.string() + " beside it (" +
+                            std::strerror(errno) +
+                            "; another user's reader may have left it: remove it once no "
+                            "process has the database open)");
+    }
 }
 
 ResultStore ResultStore::openForWriting(const std::filesystem::path& path) {
@@ -327,40 +358,34 @@ ResultStore ResultStore::openForReading(const std::filesystem::path& path) {
                                                              ? ": a directory, not a database"
                                                              : ": no such database"));
     refuseByHeader(path);
-    // SQLite keeps a WAL database's -wal and -shm beside the file a link points to, and a
-    // read-only connection leaves them there: where this process cannot write the file or its
-    // directory (a shared results directory, another user's database) they would be its own, or
-    // could not be made at all. There the file alone is read, as immutable (no locks, no WAL), but
-    // only when nothing beside it says a writer is at work or left results not yet in the file:
-    // no -wal (even empty: an open writer that has not written yet) and no -journal.
-    const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
-    const std::filesystem::path file = ec ? path : real;
-    const std::filesystem::path dir =
-        file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-    const bool dir_writable = access(dir.c_str(), W_OK | X_OK) == 0;
-    const bool writable = dir_writable && access(file.c_str(), W_OK) == 0;
-    std::filesystem::path side;
-    for (const char* suffix : {"-wal", "-journal"})
-        if (side.empty() &&
-            std::filesystem::exists(std::filesystem::symlink_status(file.string() + suffix, ec)))
-            side = file.string() + suffix;
-    if (!writable && side.empty()) {
+    store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
+    try {
+        store.checkSchema(false);
+    } catch (const Error& e) {
+        // A WAL database needs a -shm file beside it even to be read; in a directory this
+        // process cannot write (a shared read-only results directory), SQLite cannot make one.
+        // Then the file alone is read, as immutable (no locks, no WAL), but only when nothing
+        // beside it says a writer is at work or left results not yet in the file: no -wal (even
+        // empty: an open writer that has not written yet) and no -journal. SQLite keeps those
+        // beside the file a link points to, so the checks look there. (Where the directory can be
+        // written, only a read-only connection's locks keep a writer that starts meanwhile from
+        // changing pages under the reader: it is not read immutable.)
+        const int primary = e.detail() & 0xff;
+        const std::filesystem::path file = databaseFile(path);
+        if ((primary != SQLITE_READONLY && primary != SQLITE_CANTOPEN) ||
+            access(directoryOf(file).c_str(), W_OK) == 0)
+            throw;
+        for (const char* suffix : {"-wal", "-journal"}) {
+            const std::filesystem::path side = file.string() + suffix;
+            if (std::filesystem::exists(std::filesystem::symlink_status(side, ec)))
+                throw Error(ErrorCode::Storage,
+                            path.string() + ": cannot be read in a directory this process " +
+                                "cannot write while " + side.string() +
+                                " beside it may hold results not yet in the file, or a writer " +
+                                "is at work; copy both to a writable directory");
+        }
         store.m_db = std::make_unique<sql::Database>(file, sql::Database::Mode::Immutable);
         store.checkSchema(false);
-    } else {
-        store.m_db = std::make_unique<sql::Database>(path, sql::Database::Mode::ReadOnly);
-        try {
-            store.checkSchema(false);
-        } catch (const Error& e) {
-            // Without the directory SQLite cannot make the -shm that reading the -wal needs.
-            const int primary = e.detail() & 0xff;
-            if ((primary != SQLITE_READONLY && primary != SQLITE_CANTOPEN) || dir_writable) throw;
-            throw Error(ErrorCode::Storage,
-                        path.string() + ": cannot be read in a directory this process " +
-                            "cannot write while " + side.string() +
-                            " beside it may hold results not yet in the file, or a writer " +
-                            "is at work; copy both to a writable directory");
-        }
     }
     if (store.m_schema_version == 1) store.m_db->exec(kReadV1Sql);
     store.m_db->exec("PRAGMA query_only = ON;");

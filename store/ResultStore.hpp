@@ -79,6 +79,11 @@ public:
     // directory, not a foreign file), then the process lock; nothing else is written. A run over
     // several databases takes every lock this way before it opens any of them.
     static std::unique_ptr<ProcessLock> lockForWriting(const std::filesystem::path& path);
+    // Refuses (Error(Storage), naming which) a database this process could not write: the file,
+    // its directory (the lock, -wal and -shm go there) or a -wal/-shm beside it. A writer checks
+    // this before it reads anything: a read-only connection would leave a -wal and -shm of its
+    // own beside a file it cannot write.
+    static void refuseUnwritable(const std::filesystem::path& path);
     // Opens with a lock lockForWriting took for the same path.
     static ResultStore openForWriting(const std::filesystem::path& path,
                                       std::unique_ptr<ProcessLock> lock);

@@ -199,14 +199,31 @@ TEST(RunCommand, ANonDatabaseIsRefusedAndLeftAlone) {
 // A database this user may not write, or in a directory they may not write, is named as such: it
 // was "cannot read the database (… attempt to write a readonly database)" from SQLite's probe,
 // which cannot make its -shm there. Reading it still works. Root writes anywhere, so as root the
-// commands run as nobody.
+// commands run as nobody, from a copy of the binary that nobody can reach.
 TEST(RunCommand, ADatabaseItCannotWriteIsSaidSoNotCalledUnreadable) {
+    const bool root = ::geteuid() == 0;
+    std::string binary = jamsweep::test::jamsweepBinary();
+    if (root) {
+        const fs::path bin = freshDir("cannot-write-bin");
+        fs::copy_file(binary, bin / "jamsweep");
+        for (const fs::path& p : {bin, bin / "jamsweep"})
+            fs::permissions(p, fs::perms::owner_all | fs::perms::group_read |
+                                   fs::perms::group_exec | fs::perms::others_read |
+                                   fs::perms::others_exec);
+        binary = "runuser -u nobody -- " + (bin / "jamsweep").string();
+        const Outcome probe = jamsweep::test::runCommand(binary + " --version");
+        if (probe.exit_code != 0)
+            GTEST_SKIP() << "nobody cannot run " << bin / "jamsweep"
+                         << " here: " << probe.out;
+    }
+    const std::string as_user = binary + " ";
     const fs::path d = freshDir("cannot-write");
     fs::copy_file(smallCampaign() / "small.sqlite", d / "c.sqlite");
     std::ofstream(d / "c.toml") << kSmall;
-    const std::string as_user =
-        ::geteuid() == 0 ? "runuser -u nobody -- " + jamsweep::test::jamsweepBinary() + " "
-                         : jamsweep::test::jamsweepBinary() + " ";
+    const fs::perms readable_by_all = fs::perms::owner_read | fs::perms::owner_write |
+                                      fs::perms::group_read | fs::perms::others_read;
+    for (const fs::path& p : {d / "c.sqlite", d / "c.toml"})
+        fs::permissions(p, readable_by_all);
     const std::string before = jamsweep::test::slurp(d / "c.sqlite");
     auto entries = [&d] {
         std::vector<std::string> names;
@@ -216,11 +233,12 @@ TEST(RunCommand, ADatabaseItCannotWriteIsSaidSoNotCalledUnreadable) {
         return names;
     };
     const auto listed = entries();
+    const std::string db = (d / "c.sqlite").string();
 
+    // The directory readable by all, writable by its owner (not by this user, if not root).
     fs::permissions(d, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec);
-    if (::geteuid() != 0) fs::permissions(d, fs::perms::owner_write, fs::perm_options::remove);
-    const std::string db = (d / "c.sqlite").string();
+    if (!root) fs::permissions(d, fs::perms::owner_write, fs::perm_options::remove);
     for (const std::string& args :
          {"resume " + db, "run " + (d / "c.toml").string() + " --db " + db})
         EXPECT_TRUE(isRefusal(jamsweep::test::runCommand(as_user + args), 4,
@@ -229,19 +247,44 @@ TEST(RunCommand, ADatabaseItCannotWriteIsSaidSoNotCalledUnreadable) {
             << args;
     const Outcome read = jamsweep::test::runCommand(as_user + "query " + db);
     EXPECT_EQ(read.exit_code, 0) << read.out;
+    EXPECT_EQ(entries(), listed) << "nothing created beside it";
 
-    // The directory writable by all, the file by its owner only.
+    // The directory writable by all, the file by its owner only: refused before it is read (a
+    // read would leave a -wal and -shm of this user's beside it).
     fs::permissions(d, fs::perms::all);
-    fs::permissions(d / "c.sqlite", fs::perms::owner_read | fs::perms::owner_write |
-                                        fs::perms::group_read | fs::perms::others_read);
-    if (::geteuid() != 0)
-        fs::permissions(d / "c.sqlite", fs::perms::owner_write, fs::perm_options::remove);
+    if (!root) fs::permissions(d / "c.sqlite", fs::perms::owner_write, fs::perm_options::remove);
     EXPECT_TRUE(isRefusal(jamsweep::test::runCommand(as_user + "resume " + db), 4,
                           "c.sqlite: cannot write the database (Permission denied)"));
-    fs::permissions(d, fs::perms::owner_all);
-    fs::permissions(d / "c.sqlite", fs::perms::owner_read | fs::perms::owner_write);
     EXPECT_EQ(entries(), listed) << "nothing created beside it";
+
+    // The file writable by all, but a -shm beside it that is not (another user's reader left it).
+    fs::permissions(d / "c.sqlite", fs::perms::all);
+    std::ofstream(d / "c.sqlite-shm").flush();
+    fs::permissions(d / "c.sqlite-shm", readable_by_all);
+    if (!root)
+        fs::permissions(d / "c.sqlite-shm", fs::perms::owner_write, fs::perm_options::remove);
+    EXPECT_TRUE(isRefusal(jamsweep::test::runCommand(as_user + "resume " + db), 4,
+                          "c.sqlite: cannot write " + db + "-shm beside it (Permission denied"));
+    fs::remove(d / "c.sqlite-shm");
+
+    fs::permissions(d, fs::perms::owner_all);
+    EXPECT_EQ(entries(), listed);
     EXPECT_EQ(jamsweep::test::slurp(d / "c.sqlite"), before);
+}
+
+// A log read through a pipe whose reader has gone (`| head`, or a Ctrl-C that ends `| tee` too):
+// the run goes on to its end, and the results are in the database (SIGPIPE killed it at the next
+// line, leaving its tasks running, before it could checkpoint).
+TEST(RunCommand, ARunWhoseLogReaderHasGoneGoesOn) {
+    const fs::path d = freshDir("sigpipe");
+    std::ofstream(d / "c.toml") << kSmall;
+    const Outcome o = jamsweep::test::runCommand(
+        "bash -c 'set -o pipefail; " + jamsweep::test::jamsweepBinary() + " run " +
+        (d / "c.toml").string() + " --threads 2 2>&1 | head -c 1 > /dev/null; echo " +
+        "\"exit ${PIPESTATUS[0]}\"'");
+    EXPECT_NE(o.out.find("exit 0"), std::string::npos) << o.out;
+    jamsweep::ResultStore store = jamsweep::ResultStore::openForReading(d / "small.sqlite");
+    EXPECT_EQ(store.database().queryInt("SELECT count(*) FROM tasks WHERE status = 'done'"), 4);
 }
 
 // a.sqlite and a.db would share a.runs, and two campaigns could write one task's run file at once:

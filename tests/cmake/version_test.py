@@ -4,6 +4,7 @@ not to docs/, campaigns/ or Markdown (the campaign's snapshots rewrite docs/resu
 
 Usage: version_test.py --cmake CMAKE --script cmake/Version.cmake"""
 import argparse
+import os
 import pathlib
 import re
 import subprocess
@@ -17,7 +18,11 @@ def main():
     ap.add_argument("--script", required=True)
     args = ap.parse_args()
     failures = []
+    # The scratch repository alone: no repository around TMPDIR, no user or system git config
+    # (commit signing, hooks) for its commits or for the script's git calls.
+    os.environ.update({"GIT_CONFIG_GLOBAL": "/dev/null", "GIT_CONFIG_NOSYSTEM": "1"})
     with tempfile.TemporaryDirectory(prefix="jamsweep-version-") as tmp:
+        os.environ["GIT_CEILING_DIRECTORIES"] = tmp
         repo = pathlib.Path(tmp) / "repo"
         out = pathlib.Path(tmp) / "version.hpp"
 

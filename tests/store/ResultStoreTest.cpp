@@ -764,3 +764,27 @@ TEST(ResultStore, ReadsADatabaseInADirectoryItCannotWrite) {
     EXPECT_EQ(linked, 0) << message;
     EXPECT_NE(message.find((dir / "c.sqlite-wal").string()), std::string::npos) << message;
 }
+
+// A new database named through a link whose target does not exist yet: SQLite creates it beside
+// the target, and its lock is the target's, as it is for every later run through either name (the
+// link's own lock let a second writer in by the other name).
+TEST(ResultStore, ADatabaseCreatedThroughADanglingLinkIsLockedAsItsTarget) {
+    const fs::path links = test::freshStoreDir("dangling-link");
+    const fs::path target_dir = test::freshStoreDir("dangling-target");
+    fs::create_symlink(target_dir / "c.sqlite", links / "c.sqlite");
+    ASSERT_FALSE(fs::exists(links / "c.sqlite")) << "dangling";
+    {
+        ResultStore s = ResultStore::openForWriting(links / "c.sqlite");
+        EXPECT_TRUE(fs::is_regular_file(target_dir / "c.sqlite"));
+        EXPECT_FALSE(fs::exists(links / "c.sqlite.lock"));
+        try {
+            ResultStore::lockForWriting(target_dir / "c.sqlite");
+            ADD_FAILURE() << "a second writer by the target's name took a lock of its own";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("another jamsweep process"), std::string::npos)
+                << e.what();
+        }
+    }
+    fs::remove_all(links);
+    fs::remove_all(target_dir);
+}
