@@ -19,4 +19,4 @@ nus = "0.645 0.65"
 colours = "#1f77b4 #d62728"
 plot for [i=1:words(nus)] 'linear-energy-balance.csv' skip 1 using 3:(abs($1-real(word(nus,i)))<1e-9 ? $5 : NaN):4:6 with xyerrorbars pt (i%13+1) lc rgb word(colours,i) title word(nus,i), \
      x with lines lw 2 lc rgb 'black' title 'ν T^{3/2} = ΣΓ (Eq. 7)', \
-     0.02308865953*x**1.135821529 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.14}'
+     0.02324382445*x**1.136593515 with lines dt 2 lw 2 lc rgb '#d62728' title 'fit: (ΣΓ)^{1.14}'

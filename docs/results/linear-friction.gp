@@ -22,4 +22,4 @@ plot for [i=1:words(pis)] 'linear-inversion.csv' skip 1 using 6:(abs($1-real(wor
      for [i=1:words(pis)] 'linear-direct.csv' skip 1 using 9:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) ? $11 : NaN):10:12 with xyerrorbars pt 5 ps 1.3 lc rgb word(colours,i) title word(pis,i).' direct', \
      0.4592473613*x**0.2 with lines lw 3 lc rgb 'black' title 'I^{1/5}', \
      (x>=0.001 && x<=0.1) ? 0.432075175*x**0.1951324737 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.00125: φ = 0.195', \
-     (x>=0.001 && x<=0.1) ? 0.3676177546*x**0.1526011858 : NaN with lines dt 2 lw 2 lc rgb '#d62728' title 'fit Π = 5.4e-05: φ = 0.153'
+     (x>=0.001 && x<=0.1) ? 0.3666867568*x**0.1519993937 : NaN with lines dt 2 lw 2 lc rgb '#d62728' title 'fit Π = 5.4e-05: φ = 0.152'

@@ -18,7 +18,7 @@ set yrange [3.26552e-09:0.135186]
 set key title 'ν'
 nus = "0.6 0.62 0.63 0.635 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
 plot for [i=1:words(nus)] 'linear-flow-curves.csv' skip 1 using 2:(abs($1-real(word(nus,i)))<1e-9 ? $5 : NaN):6 with yerrorlines lw 1.5 pt (i%13+1) ps 0.9 lc rgb word(colours,i) title word(nus,i), \
-     0.3507666262*x**(0.5714285714) with lines lw 3 lc rgb 'black' title 'Γ^{4/7}', \
+     0.3555228591*x**(0.5714285714) with lines lw 3 lc rgb 'black' title 'Γ^{4/7}', \
      (x/0.001)**2 with lines dt 2 lw 1 lc rgb '#777777' title 'I = 10^{-3}', \
      (x/0.01)**2 with lines dt 2 lw 1 lc rgb '#777777' title 'I = 10^{-2}', \
      (x/0.1)**2 with lines dt 2 lw 1 lc rgb '#777777' title 'I = 10^{-1}', \

@@ -18,4 +18,4 @@ set yrange [1.03019e-09:0.0565877]
 set key title 'ν'
 nus = "0.6 0.62 0.63 0.635 0.64 0.645 0.65 0.655 0.66 0.67 0.68"
 plot for [i=1:words(nus)] 'linear-flow-curves.csv' skip 1 using 2:(abs($1-real(word(nus,i)))<1e-9 ? $3 : NaN):4 with yerrorlines lw 1.5 pt (i%13+1) ps 0.9 lc rgb word(colours,i) title word(nus,i), \
-     0.2150215164*x**(0.7142857143) with lines lw 3 lc rgb 'black' title 'Γ^{5/7}'
+     0.2171036985*x**(0.7142857143) with lines lw 3 lc rgb 'black' title 'Γ^{5/7}'
