@@ -20,4 +20,4 @@ set format y '%g'
 set ytics (0.1, 0.2, 0.3)
 plot for [i=1:words(pis)] 'hertz-inversion.csv' skip 1 using 6:(abs($1-real(word(pis,i)))<1e-9*real(word(pis,i)) && strcol(3) eq 'ok' ? $8 : NaN):9 with yerrorlines lw 1.5 pt (i%13+1) lc rgb word(colours,i) title word(pis,i).' inverted', \
      0.3811337421*x**0.2 with lines lw 3 lc rgb 'black' title 'I^{1/5}', \
-     (x>=0.001 && x<=0.1) ? 0.4675066395*x**0.2035749186 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.0006625: φ = 0.204'
+     (x>=0.001 && x<=0.1) ? 0.4523123642*x**0.1960758713 : NaN with lines dt 2 lw 2 lc rgb '#1f77b4' title 'fit Π = 0.0006625: φ = 0.196'
