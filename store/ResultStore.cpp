@@ -253,7 +253,7 @@ void refuseByHeader(const std::filesystem::path& path) {
     if (!h) return; // empty or short: SQLite's to judge
     if (!h->sqlite)
         throw Error(ErrorCode::Storage,
-                    path.string() + ": not a jamsweep database (not an " + "SQLite file)");
+                    path.string() + ": not a jamsweep database (not an SQLite file)");
     if (h->application_id != 0 && h->application_id != kApplicationId)
         throw notAJamsweepDatabase(path, h->application_id);
     if (h->application_id == kApplicationId &&

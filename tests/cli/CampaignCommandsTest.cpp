@@ -19,6 +19,7 @@
 #include "store/UtcTime.hpp"
 #include "sweep/CorrelationRerun.hpp"
 #include "sweep/Progress.hpp"
+#include "tests/store/StoreTestFiles.hpp"
 
 namespace fs = std::filesystem;
 
@@ -225,13 +226,7 @@ TEST(RunCommand, ADatabaseItCannotWriteIsSaidSoNotCalledUnreadable) {
     for (const fs::path& p : {d / "c.sqlite", d / "c.toml"})
         fs::permissions(p, readable_by_all);
     const std::string before = jamsweep::test::slurp(d / "c.sqlite");
-    auto entries = [&d] {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(d))
-            names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    };
+    auto entries = [&d] { return jamsweep::test::directoryNames(d); };
     const auto listed = entries();
     const std::string db = (d / "c.sqlite").string();
 

@@ -360,34 +360,10 @@ TEST(ResultStore, ASecondWriterIsRefusedWithAClearMessage) {
     EXPECT_NO_THROW(ResultStore::openForReading(db)) << "readers are welcome";
 }
 
-TEST(ResultStore, ANonDatabaseFileIsRefusedAndLeftUntouched) {
-    const fs::path dir = test::freshStoreDir("garbage");
-    const fs::path db = dir / "notes.sqlite";
-    {
-        std::ofstream out(db);
-        out << "these are my notes, not a database\n";
-    }
-    const std::string before = readBytes(db);
-    for (int mode = 0; mode < 2; ++mode) {
-        try {
-            if (mode == 0)
-                ResultStore::openForWriting(db);
-            else
-                ResultStore::openForReading(db);
-            FAIL();
-        } catch (const Error& e) {
-            EXPECT_EQ(e.code(), ErrorCode::Storage);
-            EXPECT_NE(std::string(e.what()).find("not a jamsweep database"), std::string::npos)
-                << e.what();
-        }
-    }
-    EXPECT_EQ(readBytes(db), before);
-}
-
-// Refused, read or written, with nothing beside the file: SQLite's read-only connection to a WAL
-// file made a -wal and -shm and left them there (the file's header settles these before SQLite
-// opens it).
-TEST(ResultStore, AnotherApplicationsOrAFutureSchemaIsRefusedAndLeftUntouched) {
+// Refused, read or written, with the file left as it was and nothing beside it: SQLite's read-only
+// connection to a WAL file made a -wal and -shm and left them there (the file's header settles
+// these before SQLite opens it).
+TEST(ResultStore, AFileNotOfOursOrOfAFutureSchemaIsRefusedAndLeftUntouched) {
     const fs::path dir = test::freshStoreDir("schema");
     const fs::path foreign = dir / "foreign.sqlite", future = dir / "future.sqlite",
                    tagged = dir / "tagged.sqlite";
@@ -404,17 +380,17 @@ TEST(ResultStore, AnotherApplicationsOrAFutureSchemaIsRefusedAndLeftUntouched) {
         sql::Database d(future, sql::Database::Mode::ReadWrite);
         d.exec("PRAGMA user_version = 99");
     }
-    auto entries = [&dir] {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(dir))
-            names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    };
+    // Not SQLite: short (SQLite judges it), and a header's length of text (the header does).
+    const fs::path notes = dir / "notes.sqlite", long_notes = dir / "long-notes.sqlite";
+    std::ofstream(notes) << "these are my notes, not a database\n";
+    std::ofstream(long_notes) << std::string(200, 'n');
+    auto entries = [&dir] { return test::directoryNames(dir); };
     const std::vector<std::string> listed = entries();
     for (const std::string& name : listed)
         ASSERT_FALSE(name.ends_with("-wal") || name.ends_with("-shm")) << name;
     const std::pair<fs::path, std::string> cases[] = {
+        {notes, "notes.sqlite: not a jamsweep database"},
+        {long_notes, "long-notes.sqlite: not a jamsweep database (not an SQLite file)"},
         {foreign, "not a jamsweep database (SQLite application_id 0)"},
         {tagged, "not a jamsweep database (SQLite application_id 42)"},
         {future, "schema version 99 is not supported (this jamsweep reads versions 1 to " +

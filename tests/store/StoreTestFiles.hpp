@@ -4,10 +4,12 @@
 // compare two).
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "store/Database.hpp"
 #include "store/ResultStore.hpp"
@@ -20,6 +22,15 @@ inline std::filesystem::path freshStoreDir(const std::string& name) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;
+}
+
+// The names in a directory, sorted: to show that nothing was created beside a file.
+inline std::vector<std::string> directoryNames(const std::filesystem::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
 }
 
 inline std::string readBytes(const std::filesystem::path& p) {
